@@ -1,0 +1,18 @@
+cmake_minimum_required(VERSION 3.16)
+project(transmission_sim_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/EngineExcitation.msg"
+  "msg/TcuCommand.msg"
+  "msg/DrivelineState.msg"
+  "msg/BearingForces.msg"
+  "msg/HousingAcceleration.msg"
+  DEPENDENCIES std_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()
