@@ -7,7 +7,7 @@ string[] body_names           # bodies (inertias), model order
 float64[] angle_rad           # body angle at the end of the step (rad)
 float64[] speed_rad_s         # body speed at the end of the step (rad/s)
 string[] coupling_names       # couplings (shafts, clutch dampers, meshes, drags), model order
-float64[] coupling_torque_nm  # torque the coupling applies to its first body at the end of the step (N m)
+float64[] coupling_torque_nm  # torque transmitted from the coupling's first body (minus the torque on it) at the end of the step (N m)
 float64[] coupling_loss_power_w  # power dissipated in the coupling at the end of the step (W)
 string[] mesh_names           # gear meshes, model order
 float64[] mesh_half_backlash_m     # half backlash x_b per mesh (m)
