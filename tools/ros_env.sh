@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Run a command inside the project's ROS 2 environment: the .venv (ROS 2 Jazzy from PyPI wheels)
+# plus the colcon install/ of msg_defs and this package. DDS stays on this machine unless the
+# caller has set ROS_AUTOMATIC_DISCOVERY_RANGE on purpose; `transmission-sim run` picks its own
+# ROS_DOMAIN_ID per run.  Usage: tools/ros_env.sh COMMAND [ARGS...]
+set -e
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+venv="$root/.venv"
+export VIRTUAL_ENV="$venv"
+export PATH="$venv/bin:$root/install/transmission_sim/lib/transmission_sim:$PATH"
+export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+export CMAKE_PREFIX_PATH="$venv${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$root/build/numba_cache}"
+if [ -f "$root/install/setup.sh" ]; then
+  # colcon's setup scripts read unset variables; relax -u-like strictness only here
+  COLCON_CURRENT_PREFIX="$root/install" . "$root/install/setup.sh"
+fi
+exec "$@"
