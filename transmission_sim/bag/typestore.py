@@ -57,6 +57,10 @@ TOPICS: Final[dict[str, str]] = {
 """Topic name -> message type of every topic the simulator publishes and records."""
 
 
+_PACKAGE_DIR: Final = Path(__file__).resolve().parent
+"""``transmission_sim/bag``; the repository root is two levels up in a checkout."""
+
+
 def _has_all_msgs(directory: Path) -> bool:
     return all((directory / f"{name}.msg").is_file() for name in MSG_NAMES)
 
@@ -66,12 +70,11 @@ def _candidate_dirs() -> list[Path]:
     env_dir = os.environ.get("TRANSMISSION_SIM_MSG_DIR")
     if env_dir:
         candidates.append(Path(env_dir))
-    here = Path(__file__).resolve()
-    candidates.append(here.parents[2] / "msg_defs" / "msg")
+    candidates.append(_PACKAGE_DIR.parents[1] / "msg_defs" / "msg")
     for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
         if prefix:
             candidates.append(Path(prefix) / "share" / MSG_PACKAGE / "msg")
-    candidates.append(here.parent / "msg")
+    candidates.append(_PACKAGE_DIR / "msg")
     return candidates
 
 

@@ -109,11 +109,13 @@ class BagWriter:
         with self._lock:
             if self._writer is not None or self._finalized:
                 raise BagError(f"{self.path}: writer already opened")
-            writer = Writer(self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP)
-            writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-            for key, value in self._custom_data.items():
-                writer.set_custom_data(key, value)
             try:
+                writer = Writer(
+                    self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP
+                )
+                writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+                for key, value in self._custom_data.items():
+                    writer.set_custom_data(key, value)
                 writer.open()
             except (WriterError, OSError) as err:
                 raise BagError(f"{self.path}: cannot create bag: {err}") from err
