@@ -1,0 +1,171 @@
+"""The ``transmission-sim`` command: parse, load, run, report. Errors become exit codes here only.
+
+Exit codes: 0 success; 1 a run failed (a node died, named in the message); 2 bad input (file,
+key or topic named); 3 lockstep timeout; 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from transmission_sim import __version__
+
+EXIT_BAD_INPUT = 2
+
+
+def _parse_set(items: list[str]) -> dict[str, Any]:
+    """``--set PATH=VALUE`` pairs; VALUE is read as YAML (numbers, lists, strings)."""
+    import yaml
+
+    overrides: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ValueError(f"--set {item!r}: expected PATH=VALUE")
+        key, value = item.split("=", 1)
+        overrides[key.strip()] = yaml.safe_load(value)
+    return overrides
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    overrides = _parse_set(args.set or [])
+    if getattr(args, "duration", None) is not None:
+        overrides["run.duration_s"] = float(args.duration)
+    return overrides
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from transmission_sim.model import compile_model, load_scenario
+    from transmission_sim.model.housing import load_frf_set
+
+    scenario = load_scenario(args.scenario, overrides=_overrides(args))
+    model = compile_model(scenario.model, contact=scenario.run.contact, sigma_1_m=scenario.run.sigma_1_m)
+    frf = load_frf_set(scenario.housing.frf)
+    frf.check_inputs(model.mesh_names, 1.0 / scenario.run.output_rate_hz)
+    print(f"{args.scenario}: ok ({len(model.body_names)} bodies, {len(model.coupling_names)} couplings, "
+          f"{len(model.mesh_names)} meshes, {scenario.run.duration_s:g} s, FRF set {frf.name})")
+    return 0
+
+
+def cmd_modes(args: argparse.Namespace) -> int:
+    from transmission_sim.model import load_model, load_scenario, modal_analysis
+
+    path = Path(args.model)
+    import yaml
+
+    doc = yaml.safe_load(path.read_text()) if path.is_file() else None
+    is_scenario = isinstance(doc, dict) and ("model" in doc or "base" in doc) and "bodies" not in doc
+    model = load_scenario(path).model if is_scenario else load_model(path)
+    modes = modal_analysis(model)
+    if args.json:
+        print(json.dumps({"body_names": list(modes.body_names),
+                          "rigid_mode_count": int(modes.rigid_mode_count),
+                          "frequencies_hz": [float(f) for f in modes.frequencies_hz],
+                          "shapes": [[float(v) for v in row] for row in modes.shapes]}, indent=2))
+        return 0
+    width = max(len(n) for n in modes.body_names)
+    print(f"{'mode':<{width}}  " + "  ".join(f"{i + 1:>9d}" for i in range(len(modes.frequencies_hz))))
+    print(f"{'frequency (Hz)':<{width}}  " + "  ".join(f"{f:>9.1f}" for f in modes.frequencies_hz))
+    for name, row in zip(modes.body_names, modes.shapes):
+        print(f"{name:<{width}}  " + "  ".join(f"{v:>9.3f}" for v in row))
+    print(f"({modes.rigid_mode_count} rigid-body mode(s) omitted; shapes referred to the engine side, max |entry| = 1)")
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from transmission_sim.model import load_scenario
+    from transmission_sim.simulate import simulate
+
+    scenario = load_scenario(args.scenario, overrides=_overrides(args))
+    out = Path(args.out)
+    if out.exists():
+        raise FileExistsError(f"{out}: output already exists; choose a new --out")
+    summary = simulate(scenario, out)
+    print(f"steps            {summary.steps}\nsim time         {summary.sim_time_s:.3f} s\n"
+          f"wall time        {summary.wall_time_s:.3f} s\nreal-time factor {summary.real_time_factor:.3f}\n"
+          f"bag              {summary.bag_path}")
+    return 130 if summary.interrupted else 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from transmission_sim.launcher import RunError, run_nodes
+    from transmission_sim.model import load_scenario
+
+    overrides = _overrides(args)
+    scenario = load_scenario(args.scenario, overrides=overrides)
+    try:
+        summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
+                            domain_id=args.domain_id, discovery=args.discovery)
+    except RunError as err:
+        print(f"transmission-sim: run failed: {err}", file=sys.stderr)
+        return 1
+    print(summary.to_text())
+    return 130 if summary.interrupted else 0
+
+
+def cmd_indices(args: argparse.Namespace) -> int:
+    from transmission_sim.analysis import indices_from_bag
+
+    table = indices_from_bag(Path(args.bag), skip_s=args.skip)
+    print(table.to_json() if args.json else table.to_text())
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="transmission-sim", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"transmission-sim {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def scenario_args(p: argparse.ArgumentParser, out: bool) -> None:
+        p.add_argument("scenario", help="scenario YAML (config/scenarios/...)")
+        if out:
+            p.add_argument("--out", required=True, help="output bag directory (must not exist)")
+            p.add_argument("--duration", type=float, help="override run.duration_s (s)")
+        p.add_argument("--set", action="append", metavar="PATH=VALUE",
+                       help="override a scenario or model value by dotted path, e.g. model.couplings.drag_od.coefficient_nms_rad=2e-3")
+
+    p = sub.add_parser("run", help="run the ROS 2 nodes as separate processes, recorded to a bag")
+    scenario_args(p, out=True)
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of this run (default: $ROS_DOMAIN_ID or per run)")
+    p.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
+                   help="DDS discovery range (default localhost; subnet only on purpose, for a HIL network)")
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser("simulate", help="same physics and bag format, no ROS")
+    scenario_args(p, out=True)
+    p.set_defaults(func=cmd_simulate)
+    p = sub.add_parser("indices", help="rattle indices per gear mesh from a bag")
+    p.add_argument("bag", help="bag directory")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--skip", type=float, default=None, help="transient skipped (s); default: the run's indices.skip_s")
+    p.set_defaults(func=cmd_indices)
+    p = sub.add_parser("modes", help="natural frequencies and mode shapes of the linearized model")
+    p.add_argument("model", help="model or scenario YAML")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_modes)
+    p = sub.add_parser("validate", help="check a scenario, its model and its FRF set")
+    scenario_args(p, out=False)
+    p.set_defaults(func=cmd_validate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from transmission_sim.bag import BagError
+    from transmission_sim.model import ModelError
+    from transmission_sim.model.housing import HousingError
+
+    try:
+        return int(args.func(args))
+    except (ModelError, BagError, HousingError, FileExistsError, FileNotFoundError, ValueError) as err:
+        print(f"transmission-sim: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("transmission-sim: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,218 @@
+"""``transmission-sim run``: start the node set as separate processes on loopback DDS.
+
+Start order: recorder, housing_estimator, engine_excitation, tcu_replay, driveline_integrator
+(the lockstep master waits until every peer is matched). Each node is
+``python -m transmission_sim.nodes.<name> --ros-args -p scenario:=... -p overrides:=...`` with its
+output in ``<out>.logs/<name>.log`` while running (moved to ``<out>/logs/`` at the end).
+
+Supervision: when the integrator finishes, the recorder closes the bag by itself once the last
+step has arrived; the other nodes are then stopped with SIGINT. When any node dies first, the run
+fails naming it, and the others get SIGINT, so the recorder finalizes what it has. SIGINT / SIGTERM
+to this process are forwarded the same way. Only processes started here are signalled, by PID.
+
+DDS: every child gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (unless ``discovery="subnet"``)
+and the run's own ROS_DOMAIN_ID.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "driveline_integrator")
+INTEGRATOR = "driveline_integrator"
+
+
+class RunError(RuntimeError):
+    """A node failed or the run could not be completed; the message names the node."""
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    steps: int
+    sim_time_s: float
+    wall_time_s: float
+    real_time_factor: float
+    bag_path: Path
+    message_counts: dict[str, int]
+    domain_id: int
+    interrupted: bool = False
+    failures: list[str] = field(default_factory=list)
+
+    def to_text(self) -> str:
+        lines = [
+            f"steps            {self.steps}",
+            f"sim time         {self.sim_time_s:.3f} s",
+            f"wall time        {self.wall_time_s:.3f} s (stepping loop)",
+            f"real-time factor {self.real_time_factor:.3f}",
+            f"ROS_DOMAIN_ID    {self.domain_id}",
+            f"bag              {self.bag_path}",
+        ]
+        lines += [f"  {topic:<26} {count} messages" for topic, count in sorted(self.message_counts.items())]
+        return "\n".join(lines)
+
+
+def _yaml_string(text: str) -> str:
+    """A ROS parameter value that YAML reads back as exactly this string."""
+    return "'" + text.replace("'", "''") + "'"
+
+
+def default_domain_id() -> int:
+    env = os.environ.get("ROS_DOMAIN_ID")
+    if env and env.isdigit():
+        return int(env)
+    return 1 + os.getpid() % 100
+
+
+def child_env(domain_id: int, discovery: str) -> dict[str, str]:
+    env = dict(os.environ)
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET" if discovery == "subnet" else "LOCALHOST"
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def node_command(name: str, scenario: Path, overrides: dict[str, Any], extra: dict[str, Any]) -> list[str]:
+    params = {"scenario": str(scenario), "overrides": _yaml_string(json.dumps(overrides))} | extra
+    cmd = [sys.executable, "-m", f"transmission_sim.nodes.{name}", "--ros-args"]
+    for key, value in params.items():
+        cmd += ["-p", f"{key}:={value}"]
+    return cmd
+
+
+def _bag_counts(bag: Path) -> dict[str, int]:
+    import yaml
+
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in meta["topics_with_message_count"]}
+
+
+def _tail(path: Path, lines: int = 6) -> str:
+    try:
+        text = path.read_text(errors="replace").strip().splitlines()
+    except OSError:
+        return ""
+    return "\n    ".join(text[-lines:])
+
+
+def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
+              domain_id: int | None = None, discovery: str = "localhost",
+              kill_after_s: dict[str, float] | None = None) -> RunSummary:
+    """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
+
+    ``kill_after_s`` (tests only) sends SIGKILL to the named node after that many seconds.
+    """
+    out = Path(out).absolute()
+    logs = out.with_name(out.name + ".logs")
+    if out.exists() or logs.exists():
+        raise FileExistsError(f"{out}: output already exists; choose a new --out")
+    logs.mkdir(parents=True)
+    domain_id = default_domain_id() if domain_id is None else domain_id
+    env = child_env(domain_id, discovery)
+    n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
+    summary_file = logs / "integrator_summary.json"
+    extra = {
+        "recorder": {"bag": str(out), "final_step": n_steps - 1,
+                     "complete_topics": "/driveline/state,/housing/acceleration"},
+        "driveline_integrator": {"summary": str(summary_file)},
+    }
+    procs: dict[str, subprocess.Popen[bytes]] = {}
+    files = {}
+    interrupted = {"signal": ""}
+
+    def forward(signum: int, _frame: Any) -> None:
+        interrupted["signal"] = signal.Signals(signum).name
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    failures: list[str] = []
+    t_start = time.monotonic()
+    try:
+        for name in NODE_ORDER:
+            files[name] = open(logs / f"{name}.log", "wb")
+            procs[name] = subprocess.Popen(
+                node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),
+                stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
+            if name == "recorder":
+                _wait_for(lambda: out.exists() or procs["recorder"].poll() is not None, 30.0)
+        killed = dict(kill_after_s or {})
+        finished_at = None
+        while True:
+            time.sleep(0.05)
+            now = time.monotonic()
+            for name, after in list(killed.items()):
+                if now - t_start >= after and procs[name].poll() is None:
+                    procs[name].kill()
+                    del killed[name]
+            if interrupted["signal"]:
+                break
+            dead = [n for n, p in procs.items() if p.poll() is not None]
+            bad = [n for n in dead if procs[n].returncode != 0 or (n not in (INTEGRATOR, "recorder"))]
+            if bad:
+                for n in bad:
+                    failures.append(f"node {n} exited with code {procs[n].returncode} "
+                                    f"(log {out / 'logs' / (n + '.log')}):\n    {_tail(logs / (n + '.log'))}")
+                break
+            if INTEGRATOR in dead:
+                finished_at = finished_at or now
+                if "recorder" in dead or now - finished_at > scenario.run.lockstep_timeout_s + 10.0:
+                    break
+    finally:
+        for name in reversed(NODE_ORDER):
+            p = procs.get(name)
+            if p is not None and p.poll() is None and name != "recorder":
+                p.send_signal(signal.SIGINT)
+        for name in reversed(NODE_ORDER):
+            p = procs.get(name)
+            if p is not None and p.poll() is None and name != "recorder":
+                _wait_proc(p, 10.0)
+        rec = procs.get("recorder")
+        if rec is not None and rec.poll() is None:
+            rec.send_signal(signal.SIGINT)
+            _wait_proc(rec, 30.0)
+        for f in files.values():
+            f.close()
+        for s, h in old.items():
+            signal.signal(s, h)
+        if out.exists():
+            shutil.move(str(logs), str(out / "logs"))
+            logs = out / "logs"
+            summary_file = logs / "integrator_summary.json"
+    if rec is not None and rec.returncode not in (0, None) and not any("recorder" in f for f in failures):
+        failures.append(f"node recorder exited with code {rec.returncode} (log {logs / 'recorder.log'})")
+    counts = _bag_counts(out) if (out / "metadata.yaml").exists() else {}
+    integ = json.loads(summary_file.read_text()) if summary_file.exists() else {}
+    summary = RunSummary(
+        steps=int(integ.get("steps", counts.get("/driveline/state", 0))),
+        sim_time_s=float(integ.get("sim_time_s", 0.0)),
+        wall_time_s=float(integ.get("wall_time_s", time.monotonic() - t_start)),
+        real_time_factor=float(integ.get("real_time_factor", 0.0)),
+        bag_path=out, message_counts=counts, domain_id=domain_id,
+        interrupted=bool(interrupted["signal"]), failures=failures)
+    if out.exists():
+        (out / "run_summary.json").write_text(json.dumps({**summary.__dict__, "bag_path": str(out)}, indent=2) + "\n")
+    if failures:
+        raise RunError("\n".join(failures) + (f"\nbag finalized: {out}" if counts else f"\nno bag written at {out}"))
+    return summary
+
+
+def _wait_for(cond: Any, timeout_s: float) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not cond() and time.monotonic() < deadline:
+        time.sleep(0.05)
+
+
+def _wait_proc(p: subprocess.Popen[bytes], timeout_s: float) -> None:
+    try:
+        p.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.wait()

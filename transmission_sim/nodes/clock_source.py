@@ -1,0 +1,55 @@
+"""A clock-driven source node: on /clock for step k, publish one message for step k.
+
+Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
+scenario, wrapped in the same ports. A message is held back until the publisher has matched at
+least one reader, so that a step is never published into the void during discovery.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from transmission_sim.nodes import convert
+from transmission_sim.nodes.qos import STEP_QOS
+from transmission_sim.nodes.runtime import StopFlag, load_node_scenario
+
+
+class ClockDrivenSource(Node):
+    """Ports: input /clock; output ``topic`` (one message per step, stamp = /clock time)."""
+
+    def __init__(self, name: str, topic: str, msg_type: type, stop: StopFlag) -> None:
+        super().__init__(name)
+        self.stop = stop
+        self.scenario = load_node_scenario(self)
+        self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
+        self.pending: list[Any] = []
+        self.make: Callable[[int, int], Any] | None = None
+        self.pub = self.create_publisher(msg_type, topic, STEP_QOS)
+        self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
+
+    def _on_clock(self, msg: Any) -> None:
+        t_ns = convert.stamp_ns(msg.clock)
+        step, rem = divmod(t_ns, self.step_ns)
+        if rem:
+            self.get_logger().error(f"/clock {t_ns} ns is not on the exchange grid of {self.step_ns} ns")
+            return
+        assert self.make is not None
+        self.pending.append(self.make(step, t_ns))
+        self.flush()
+
+    def flush(self) -> None:
+        if self.pending and self.pub.get_subscription_count() > 0:
+            for msg in self.pending:
+                self.pub.publish(msg)
+            self.pending.clear()
+
+
+def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:
+    """Spin until stopped; the work happens in the /clock callback."""
+    while not stop.is_set:
+        executor.spin_once(timeout_sec=0.05)
+        node.flush()

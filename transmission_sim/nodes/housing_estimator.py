@@ -1,0 +1,62 @@
+"""housing_estimator: housing acceleration from the batched mesh forces of /driveline/state.
+
+Ports: input /driveline/state (step k: ``mesh_force_n`` [sample][mesh]); output
+/housing/acceleration (step k, same stamp, [sample][channel]). The FRF set is the scenario's
+``housing.frf`` file; the shipped one is synthetic (its name says so and travels in ``frf_set``).
+The convolution is streaming (``model.housing.HousingEstimator``): its history carries over from
+step to step, so the output equals the offline convolution of the whole run.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+from rclpy.node import Node
+
+from transmission_sim.model import compile_model
+from transmission_sim.model.housing import HousingEstimator, load_frf_set
+from transmission_sim.nodes import convert
+from transmission_sim.nodes.qos import STEP_QOS
+from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, run_node
+from transmission_sim_msgs.msg import DrivelineState, HousingAcceleration
+
+
+class HousingEstimatorNode(Node):
+    def __init__(self, stop: StopFlag) -> None:
+        super().__init__("housing_estimator")
+        scenario = load_node_scenario(self)
+        model = compile_model(scenario.model, contact=scenario.run.contact, sigma_1_m=scenario.run.sigma_1_m)
+        self.frf = load_frf_set(scenario.housing.frf)
+        self.sample_period_s = 1.0 / scenario.run.output_rate_hz
+        self.estimator = HousingEstimator(self.frf, model.mesh_names, self.sample_period_s)
+        self.pending: list[Any] = []
+        self.pub = self.create_publisher(HousingAcceleration, "/housing/acceleration", STEP_QOS)
+        self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
+
+    def _on_state(self, msg: Any) -> None:
+        acc = self.estimator.process(convert.mesh_forces(msg))
+        self.pending.append(convert.housing_acceleration_msg(
+            HousingAcceleration, int(msg.step), convert.stamp_ns(msg.header.stamp), self.sample_period_s,
+            tuple(self.estimator.output_names), acc, self.frf.name))
+        self.flush()
+
+    def flush(self) -> None:
+        if self.pending and self.pub.get_subscription_count() > 0:
+            for out in self.pending:
+                self.pub.publish(out)
+            self.pending.clear()
+
+
+def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
+    while not stop.is_set:
+        executor.spin_once(timeout_sec=0.05)
+        node.flush()
+
+
+def main(args: list[str] | None = None) -> None:
+    sys.exit(run_node(HousingEstimatorNode, loop, "housing_estimator", args))
+
+
+if __name__ == "__main__":
+    main()

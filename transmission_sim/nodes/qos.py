@@ -1,0 +1,21 @@
+"""QoS profiles of the simulator topics, passed into the nodes rather than chosen deep inside.
+
+Lockstep traffic is reliable with a deep history so that no step is lost while a slower reader
+(the recorder) catches up; ``/diagnostics`` is best kept shallow.
+"""
+
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+STEP_DEPTH = 10_000
+
+STEP_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=STEP_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE,
+)
+
+DIAGNOSTICS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=100,
+    reliability=ReliabilityPolicy.RELIABLE,
+)

@@ -1,0 +1,112 @@
+"""recorder: raw subscriptions of every simulator topic -> one rosbag2 MCAP bag.
+
+Ports: inputs /clock, /engine/excitation, /tcu/command, /driveline/state,
+/driveline/bearing_forces, /housing/acceleration, /diagnostics, all subscribed raw (serialized
+CDR), so recording costs no deserialization. log_time = sim time: the message's header stamp
+(the /clock time for /clock), read straight from the CDR bytes.
+
+The bag is finalized (metadata.yaml written) when the last step has arrived on every
+``complete_topics`` topic, or on SIGINT / SIGTERM, or when the node fails: what was recorded is
+kept. Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
+exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated).
+"""
+
+from __future__ import annotations
+
+import struct
+import sys
+from typing import Any
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from transmission_sim.bag import TOPICS, BagWriter
+from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
+from transmission_sim.nodes.runtime import StopFlag, run_node
+from transmission_sim_msgs.msg import (BearingForces, DrivelineState, EngineExcitation,
+                                       HousingAcceleration, TcuCommand)
+from diagnostic_msgs.msg import DiagnosticArray
+
+_NS = 1_000_000_000
+_TIME = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
+_STEP_OFFSET = 4 + 8  # Header.stamp, then frame_id (uint32 length + bytes, padded), then uint64 step
+
+CLASSES = {
+    "/clock": Clock,
+    "/engine/excitation": EngineExcitation,
+    "/tcu/command": TcuCommand,
+    "/driveline/state": DrivelineState,
+    "/driveline/bearing_forces": BearingForces,
+    "/housing/acceleration": HousingAcceleration,
+    "/diagnostics": DiagnosticArray,
+}
+
+
+def cdr_stamp_ns(data: bytes) -> int:
+    """Sim time (ns) of a serialized message whose first field is a Time or a Header (little endian CDR)."""
+    sec, nanosec = _TIME.unpack_from(data, 4)
+    return sec * _NS + nanosec
+
+
+def cdr_step(data: bytes) -> int:
+    """``step`` of a serialized msg_defs message: the uint64 after the Header (frame_id string)."""
+    (n,) = struct.unpack_from("<I", data, _STEP_OFFSET)
+    offset = _STEP_OFFSET + 4 + n
+    offset += (-(offset - 4)) % 8  # CDR aligns uint64 to 8 relative to the encapsulation end
+    (step,) = struct.unpack_from("<Q", data, offset)
+    return int(step)
+
+
+class Recorder(Node):
+    def __init__(self, stop: StopFlag) -> None:
+        super().__init__("recorder")
+        self.stop = stop
+        path = str(self.declare_parameter("bag", "").value)
+        self.final_step = int(self.declare_parameter("final_step", -1).value)
+        complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
+        self.complete_topics = [t for t in complete.split(",") if t]
+        if not path:
+            raise ValueError("parameter 'bag': no output directory given")
+        self.writer = BagWriter(path)
+        self.writer.open()
+        self.last_step = {t: -1 for t in self.complete_topics}
+        self.subs = []
+        for topic, cls in CLASSES.items():
+            self.writer.add_topic(topic, TOPICS[topic])
+            qos = DIAGNOSTICS_QOS if topic == "/diagnostics" else STEP_QOS
+            self.subs.append(self.create_subscription(cls, topic, self._callback(topic), qos, raw=True))
+
+    def _callback(self, topic: str) -> Any:
+        track = topic in self.last_step
+
+        def on_message(data: bytes) -> None:
+            if self.writer.finalized:
+                return
+            self.writer.write(topic, cdr_stamp_ns(data), data)
+            if track:
+                self.last_step[topic] = max(self.last_step[topic], cdr_step(data))
+        return on_message
+
+    def complete(self) -> bool:
+        return self.final_step >= 0 and all(s >= self.final_step for s in self.last_step.values())
+
+
+def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
+    try:
+        while not stop.is_set and not node.complete():
+            executor.spin_once(timeout_sec=0.05)
+        # drain what is already queued (e.g. diagnostics) before closing
+        for _ in range(5):
+            executor.spin_once(timeout_sec=0.01)
+    finally:
+        node.writer.finalize()
+        counts = {t: node.writer.count(t) for t in CLASSES}
+        print(f"recorder: bag finalized: {counts}", flush=True)
+
+
+def main(args: list[str] | None = None) -> None:
+    sys.exit(run_node(Recorder, loop, "recorder", args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""Process plumbing shared by the nodes: rclpy start-up, signals, spinning, exit codes.
+
+Every node runs the same way: ``rclpy.init`` without rclpy's own signal handlers, SIGINT and
+SIGTERM set a stop flag, the node's loop drives an ``EventsExecutor`` with
+``spin_once(timeout_sec=...)`` (rclpy 7.1.6: ``spin()`` busy-loops and ignores signals), and on
+the way out the node is destroyed and ``rclpy.try_shutdown()`` is called. Configuration errors
+exit with code 2, a lockstep timeout with 3, any other failure with 1.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import threading
+import traceback
+from collections.abc import Callable
+from typing import Any
+
+import rclpy
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from transmission_sim.model import ModelError, load_scenario
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_BAD_INPUT = 2
+EXIT_TIMEOUT = 3
+
+
+class LockstepTimeout(RuntimeError):
+    """An input topic stayed silent longer than the lockstep timeout."""
+
+
+class StopFlag:
+    """Set by SIGINT / SIGTERM; the node loops poll it between ``spin_once`` calls."""
+
+    def __init__(self) -> None:
+        self._event = threading.Event()
+        self.signal_name = ""
+
+    def install(self) -> None:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handler)
+
+    def _handler(self, signum: int, _frame: Any) -> None:
+        self.signal_name = signal.Signals(signum).name
+        self._event.set()
+
+    @property
+    def is_set(self) -> bool:
+        return self._event.is_set()
+
+
+def load_node_scenario(node: Node) -> Any:
+    """Declare and read the ``scenario`` and ``overrides`` parameters; return the Scenario."""
+    path = node.declare_parameter("scenario", "").value
+    overrides_text = node.declare_parameter("overrides", "{}").value
+    if not path:
+        raise ModelError("parameter 'scenario': no scenario file given (-p scenario:=FILE.yaml)")
+    try:
+        overrides = json.loads(overrides_text)
+    except json.JSONDecodeError as err:
+        raise ModelError(f"parameter 'overrides': not a JSON object: {err}") from err
+    if not isinstance(overrides, dict):
+        raise ModelError("parameter 'overrides': not a JSON object")
+    return load_scenario(path, overrides=overrides)
+
+
+def spin_until(executor: Any, stop: StopFlag, done: Callable[[], bool], timeout_s: float,
+               poll_s: float = 0.05) -> bool:
+    """Spin until ``done()`` or the stop flag or ``timeout_s`` (monotonic); True when done."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while not done():
+        if stop.is_set:
+            return False
+        remaining = deadline - time.monotonic()
+        if remaining <= 0.0:
+            return False
+        executor.spin_once(timeout_sec=min(poll_s, remaining))
+    return True
+
+
+def run_node(make_node: Callable[[StopFlag], Node], loop: Callable[[Node, Any, StopFlag], None],
+             name: str, args: list[str] | None = None) -> int:
+    """Start rclpy, build the node, run ``loop(node, executor, stop)``, clean up; return exit code."""
+    stop = StopFlag()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop.install()
+    node = None
+    code = EXIT_OK
+    try:
+        node = make_node(stop)
+        executor = EventsExecutor()
+        executor.add_node(node)
+        loop(node, executor, stop)
+    except ModelError as err:
+        print(f"{name}: error: {err}", file=sys.stderr)
+        code = EXIT_BAD_INPUT
+    except LockstepTimeout as err:
+        print(f"{name}: error: {err}", file=sys.stderr)
+        code = EXIT_TIMEOUT
+    except Exception:  # a node dying must say why in its log
+        traceback.print_exc()
+        code = EXIT_FAILURE
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

@@ -1,0 +1,95 @@
+"""Offline run of a scenario: the same physics and the same bag as ``run``, without ROS.
+
+Order inside exchange step k (identical to the lockstep ROS run)::
+
+    /clock = t_k
+    excitation[k] = Scenario.engine_input(k, t_k)          (engine_excitation node)
+    command[k]    = tcu_schedule(scenario)(k, t_k)          (tcu_replay node)
+    out = Simulator.step(excitation[k], command[k])         (driveline_integrator node)
+    housing[k]    = HousingEstimator.process(out.mesh_force_n)   (housing_estimator node)
+
+Every message is written with log time t_k into a rosbag2 MCAP bag through ``bag.BagWriter``, so
+``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
+against this one value by value. Ctrl-C finalizes the bag with the steps done so far.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from transmission_sim.bag import TOPICS, BagWriter, builders
+from transmission_sim.bag.tcu_replay import tcu_schedule
+from transmission_sim.model import Simulator, compile_model
+from transmission_sim.model.housing import HousingEstimator, load_frf_set
+
+NS_PER_S = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class SimulateSummary:
+    steps: int
+    sim_time_s: float
+    wall_time_s: float
+    bag_path: Path
+    interrupted: bool
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
+
+
+def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | None = None) -> SimulateSummary:
+    """Run ``scenario`` offline into the bag directory ``out`` (must not exist)."""
+    run = scenario.run
+    model = compile_model(scenario.model, contact=run.contact, sigma_1_m=run.sigma_1_m)
+    sim = Simulator(model, exchange_step_s=run.exchange_step_s, substep_s=run.substep_s,
+                    output_rate_hz=run.output_rate_hz, engine_body=scenario.engine.body)
+    sim.warm_up()
+    sim.reset(scenario.initial_state(model))
+    command_at = tcu_schedule(scenario)
+    frf = load_frf_set(scenario.housing.frf)
+    sample_period_s = 1.0 / run.output_rate_hz
+    housing = HousingEstimator(frf, model.mesh_names, sample_period_s)
+    step_ns = int(round(run.exchange_step_s * NS_PER_S))
+    n_steps = int(round(run.duration_s / run.exchange_step_s))
+
+    done = 0
+    interrupted = False
+    t0 = time.monotonic()
+    with BagWriter(out) as writer:
+        for topic in ("/clock", "/engine/excitation", "/tcu/command", "/driveline/state", "/housing/acceleration"):
+            writer.add_topic(topic, TOPICS[topic])
+        try:
+            for k in range(n_steps):
+                t_ns = k * step_ns
+                t_s = t_ns / NS_PER_S
+                writer.write_message("/clock", t_ns, builders.clock_msg(t_ns))
+                ex = scenario.engine_input(step=k, time_s=t_s)
+                writer.write_message("/engine/excitation", t_ns, builders.engine_excitation_msg(
+                    k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad))
+                cmd = command_at(k, t_s)
+                writer.write_message("/tcu/command", t_ns, builders.tcu_command_msg(
+                    k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
+                    dict(zip(cmd.clutch_names, cmd.clutch_capacity_nm.tolist())),
+                    dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist()))))
+                out_k = sim.step(ex, cmd)
+                writer.write_message("/driveline/state", t_ns, builders.driveline_state_msg(
+                    k, t_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
+                    model.coupling_names, out_k.coupling_torque_nm, out_k.coupling_loss_power_w,
+                    model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
+                    out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
+                    out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n))
+                acc = housing.process(out_k.mesh_force_n)
+                writer.write_message("/housing/acceleration", t_ns, builders.housing_acceleration_msg(
+                    k, t_ns, sample_period_s, acc.shape[0], tuple(housing.output_names), acc, frf.name))
+                done = k + 1
+                if progress is not None:
+                    progress(done, n_steps)
+        except KeyboardInterrupt:
+            interrupted = True
+    wall = time.monotonic() - t0
+    return SimulateSummary(done, done * step_ns / NS_PER_S, wall, Path(out), interrupted)
