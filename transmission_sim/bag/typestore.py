@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import functools
 import os
+import re
 from pathlib import Path
 from typing import Final
 
@@ -59,6 +60,9 @@ TOPICS: Final[dict[str, str]] = {
 
 _PACKAGE_DIR: Final = Path(__file__).resolve().parent
 """``transmission_sim/bag``; the repository root is two levels up in a checkout."""
+
+
+_MSG_HEADER: Final = re.compile(r"^MSG: ([A-Za-z0-9_]+)/([A-Za-z0-9_]+)$", re.MULTILINE)
 
 
 def _has_all_msgs(directory: Path) -> bool:
@@ -135,8 +139,10 @@ def message_definition(msgtype: str) -> str:
     """Return the ros2msg schema text of ``msgtype`` with its dependencies concatenated.
 
     The format is the one rosbag2's MCAP storage plugin embeds as schema data (encoding
-    ``ros2msg``): the type's own text, then for each dependency a line of 80 ``=``, a line
-    ``MSG: pkg/msg/Type`` and that type's text.
+    ``ros2msg``, rosbag2 docs/message_definition_encoding.md): the type's own text, then for each
+    dependency a line of 80 ``=``, a line ``MSG: pkg/msg/Type`` and that type's text. The texts
+    are regenerated from the parsed types (comments are not kept; field types keep the short
+    ``pkg/Type`` form of .msg files).
 
     Raises:
         BagError: ``msgtype`` is not in the typestore.
@@ -147,7 +153,8 @@ def message_definition(msgtype: str) -> str:
         raise BagError(f"unknown message type {msgtype!r}") from err
     except Exception as err:
         raise BagError(f"cannot generate message definition of {msgtype!r}: {err}") from err
-    return text
+    # rosbags writes dependency headers as "MSG: pkg/Type"; rosbag2 writes "MSG: pkg/msg/Type".
+    return _MSG_HEADER.sub(r"MSG: \1/msg/\2", text)
 
 
 def type_hash(msgtype: str) -> str:

@@ -38,7 +38,7 @@ from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, W
 from rosbags.rosbag2.errors import WriterError
 
 from transmission_sim.bag.errors import BagError
-from transmission_sim.bag.typestore import TOPICS, typestore
+from transmission_sim.bag.typestore import TOPICS, message_definition, type_hash, typestore
 
 __all__ = ["BagWriter", "DEFAULT_QOS", "METADATA_VERSION"]
 
@@ -220,7 +220,8 @@ class BagWriter:
                 conn = writer.add_connection(
                     topic,
                     msgtype,
-                    typestore=self._store,
+                    msgdef=message_definition(msgtype),
+                    rihs01=type_hash(msgtype),
                     serialization_format="cdr",
                     offered_qos_profiles=[qos or DEFAULT_QOS],
                 )
