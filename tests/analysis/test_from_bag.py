@@ -142,3 +142,39 @@ def test_bag_without_state_topic(tmp_path: Path) -> None:
         read_mesh_series(path)
     with pytest.raises(AnalysisError, match="does not exist"):
         read_mesh_series(tmp_path / "missing")
+
+
+def _one_step_bag(path: Path, custom: dict[str, str]) -> Path:
+    with BagWriter(path) as bw:
+        for key, value in custom.items():
+            bw.set_custom_data(key, value)
+        bw.add_topic("/driveline/state")
+        for k in range(4):
+            msg = builders.driveline_state_msg(
+                k, k * 1_000_000, (k + 1) * 1e-3, ["a"], [0.0], [1.0], [], [], [], ["m"], [X_B],
+                [0.05], 1e-3, 1, [0.0], [0.0], [0.0], [0.0],
+            )
+            bw.write_message("/driveline/state", k * 1_000_000, msg)
+    return path
+
+
+def test_skip_none_uses_custom_data(tmp_path: Path) -> None:
+    path = _one_step_bag(tmp_path / "run", {"indices.skip_s": "0.0025"})
+    s = read_mesh_series(path, skip_s=None)
+    assert s.skip_s == 0.0025
+    np.testing.assert_allclose(s.mesh("m").time_s, [3e-3, 4e-3])
+    assert indices_from_bag(path).skip_s == 0.0025  # default None -> stored value
+    assert indices_from_bag(path, skip_s=0.0).skip_s == 0.0
+
+
+def test_skip_none_without_custom_data_is_zero(tmp_path: Path) -> None:
+    path = _one_step_bag(tmp_path / "run", {})
+    assert read_mesh_series(path, skip_s=None).mesh("m").time_s.size == 4
+
+
+def test_bad_skip(tmp_path: Path) -> None:
+    path = _one_step_bag(tmp_path / "run", {"indices.skip_s": "soon"})
+    with pytest.raises(AnalysisError, match="indices.skip_s"):
+        read_mesh_series(path, skip_s=None)
+    with pytest.raises(AnalysisError, match="skip_s must be >= 0"):
+        read_mesh_series(path, skip_s=-1.0)

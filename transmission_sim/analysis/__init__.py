@@ -21,9 +21,15 @@ from transmission_sim.analysis.indices import (
     peak_to_peak,
     rattle_index,
 )
-from transmission_sim.analysis.series import DrivelineSeries, MeshSeries, read_mesh_series
+from transmission_sim.analysis.series import (
+    SKIP_KEY,
+    DrivelineSeries,
+    MeshSeries,
+    read_mesh_series,
+)
 
 __all__ = [
+    "SKIP_KEY",
     "AnalysisError",
     "DrivelineSeries",
     "ImpactCondition",

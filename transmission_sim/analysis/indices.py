@@ -343,8 +343,13 @@ def mesh_indices(series: DrivelineSeries) -> IndexTable:
     )
 
 
-def indices_from_bag(bag_path: Path | str, skip_s: float = 0.0) -> IndexTable:
+def indices_from_bag(bag_path: Path | str, skip_s: float | None = None) -> IndexTable:
     """Read a bag and compute its :class:`IndexTable`.
+
+    Args:
+        bag_path: rosbag2 directory.
+        skip_s: Transient to skip (s); ``None``: the value stored in the bag's custom_data
+            (``indices.skip_s``, see :mod:`.series`), else 0.
 
     Raises:
         AnalysisError: See :func:`~transmission_sim.analysis.series.read_mesh_series`.

@@ -14,7 +14,8 @@ so the last sample is the end-of-step state. Only the spacing matters for the in
 
 ``skip_s`` drops the start-up transient: only samples (and steps) with
 ``t >= t_first + skip_s`` are kept, where ``t_first`` is the start stamp of the first
-``/driveline/state`` message (s).
+``/driveline/state`` message (s). ``skip_s=None`` takes the value the run stored in the bag's
+``custom_data`` under :data:`SKIP_KEY` (the scenario's ``indices.skip_s``), else 0.
 """
 
 from __future__ import annotations
@@ -29,9 +30,12 @@ import numpy.typing as npt
 from transmission_sim.analysis.errors import AnalysisError
 from transmission_sim.bag import BagError, BagReader
 
-__all__ = ["STATE_TOPIC", "DrivelineSeries", "MeshSeries", "read_mesh_series"]
+__all__ = ["SKIP_KEY", "STATE_TOPIC", "DrivelineSeries", "MeshSeries", "read_mesh_series"]
 
 STATE_TOPIC: Final = "/driveline/state"
+
+SKIP_KEY: Final = "indices.skip_s"
+"""``custom_data`` key of metadata.yaml holding the default transient to skip (s, as text)."""
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -100,22 +104,32 @@ class DrivelineSeries:
         raise AnalysisError(f"{self.bag_path}: no mesh {name!r} (meshes: {names})")
 
 
-def read_mesh_series(bag_path: Path | str, skip_s: float = 0.0) -> DrivelineSeries:
+def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> DrivelineSeries:
     """Read the ``/driveline/state`` series of a bag.
 
     Args:
         bag_path: rosbag2 directory.
-        skip_s: Transient to skip from the start of the run (s, >= 0).
+        skip_s: Transient to skip from the start of the run (s, >= 0); ``None``: the bag's
+            ``custom_data[SKIP_KEY]`` if present, else 0.
 
     Raises:
         AnalysisError: The bag cannot be read, has no ``/driveline/state`` messages, the names or
             batch sizes change between messages, or nothing is left after ``skip_s``.
     """
     path = Path(bag_path)
-    if not skip_s >= 0.0:
-        raise AnalysisError(f"{path}: skip_s must be >= 0, got {skip_s!r}")
     try:
         with BagReader(path) as reader:
+            if skip_s is None:
+                stored = reader.custom_data.get(SKIP_KEY, "0")
+                try:
+                    skip_s = float(stored)
+                except ValueError as err:
+                    raise AnalysisError(
+                        f"{path}: metadata.yaml custom_data {SKIP_KEY!r} = {stored!r} is not a "
+                        "number"
+                    ) from err
+            if not skip_s >= 0.0:
+                raise AnalysisError(f"{path}: skip_s must be >= 0 s, got {skip_s!r}")
             msgs = [m for _, _, m in reader.messages([STATE_TOPIC])]
     except BagError as err:
         raise AnalysisError(str(err)) from err
