@@ -1,0 +1,32 @@
+"""What every element shares: the body-reference check and the smoothing function xi.
+
+Sign convention (docs/internal_api.md, "Sign convention"): every body turns positive when the
+engine drives the driveline forward. A two-body coupling sees (angle rad, speed rad/s) of
+``body_a`` and ``body_b`` and applies ``tau_a`` / ``tau_b`` (N m); torsional couplings have
+``tau_b = -tau_a``. The reported coupling torque is the transmitted torque ``T = -tau_a``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from numba import njit
+
+from ..fields import Fields
+
+__all__ = ["body_ref", "xi"]
+
+
+def body_ref(f: Fields, key: str, bodies: Sequence[str]) -> str:
+    """Read key ``key`` of ``f`` as the name of one of ``bodies``."""
+    name = f.string(key)
+    if name not in bodies:
+        raise f.error(key, f"unknown body {name!r} (bodies: {', '.join(bodies)})")
+    return name
+
+
+@njit(cache=True, inline="always")
+def xi(x: float, sigma: float) -> float:
+    """Smoothed sign function xi(x, sigma) = 2/pi * atan(sigma*x)."""
+    return 0.6366197723675814 * math.atan(sigma * x)  # 004 eq. 11b

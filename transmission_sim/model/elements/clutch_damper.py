@@ -1,0 +1,135 @@
+"""Clutch damper: multi-stage torsional spring with hysteresis (clutch disc / torsional damper).
+
+Relative displacement and velocity ``delta_1 = theta_a - theta_b``, ``ddelta_1 = omega_a - omega_b``
+(body_a = flywheel F, body_b = clutch hub H). Transmitted torque (004 eq. 9)::
+
+    T_c = T_c1(delta_1) + T_c2(delta_1, ddelta_1)         tau_a = -T_c, tau_b = +T_c
+
+Exact form (``form: exact``), piecewise:
+
+- eq. 10a-c  ``T_c1 = k1*phi + k2*(d - phi)`` (d > phi), ``k1*d`` (|d| <= phi), ``-k1*phi + k2*(d + phi)`` (d < -phi)
+- eq. 11     ``T_c2 = H2/2 + (H2-H1)/2 * sgn(d - phi)`` (dd > 0), ``-H2/2 + (H2-H1)/2 * sgn(d + phi)`` (dd < 0);
+  at dd == 0 the mean of both loci, ``(H2-H1)/4 * (sgn(d-phi) + sgn(d+phi))`` (eq. 12 at xi(dd) = 0).
+
+The kernel integrates the exact form with the stage (d vs +-phi) and the direction (sign of dd)
+frozen inside an RK4 step and locates each switch inside the step (see ``kernel.py``).
+
+Smoothed form (``form: smoothed``, the default, eq. 12) with ``xi(x, s) = 2/pi * atan(s*x)``::
+
+    T_c = k2*d + (k2-k1)/2 * ((d-phi)*xi(d-phi, s) - (d+phi)*xi(d+phi, s))
+          + H2/2 * xi(dd, s_v) + (H2-H1)/4 * (xi(d+phi, s)*(1 - xi(dd, s_v)) + xi(d-phi, s)*(1 + xi(dd, s_v)))
+
+Pitfall: the paper's eq. 12 prints ``xi(delta_1, sigma)`` in the hysteresis terms; eq. 11, which
+eq. 12 smooths, switches on the sign of the *velocity*, so ``xi(ddelta_1, sigma_v)`` is used here.
+The velocity smoothing acts like a viscous damper of ``H2*sigma_v/pi`` (N m s/rad) near dd = 0; RK4
+is stable only while ``substep * H2 * sigma_v / (pi * I_min) < ~2.8``, hence its own, much smaller,
+``sigma_velocity_s_rad`` (default 100 s/rad) instead of the paper's sigma = 1e6.
+
+Units: stiffness (N m/rad), transition angle (rad), hysteresis (N m, full loop width per stage),
+``sigma`` (1/rad), ``sigma_velocity_s_rad`` (s/rad).
+Limits: stiffnesses >= 0, transition angle >= 0, 0 <= H1 <= 2*H2 (so T_c2 always opposes ddelta_1,
+loss power ``T_c2 * ddelta_1 >= 0``), sigma > 0.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import ClassVar, Literal
+
+from numba import njit
+
+from ..fields import Fields
+from .base import body_ref, xi
+
+__all__ = ["ClutchDamper", "clutch_torque_exact", "clutch_torque_smoothed", "clutch_stage_region"]
+
+
+@dataclass(frozen=True)
+class ClutchDamper:
+    """Two-stage clutch damper with hysteresis between ``body_a`` and ``body_b``."""
+
+    TYPE: ClassVar[str] = "clutch_damper"
+
+    name: str
+    body_a: str
+    body_b: str
+    stage1_stiffness_nm_rad: float
+    stage2_stiffness_nm_rad: float
+    transition_angle_rad: float
+    hysteresis1_nm: float = 0.0
+    hysteresis2_nm: float = 0.0
+    sigma: float = 1.0e6
+    sigma_velocity_s_rad: float = 100.0
+    form: Literal["exact", "smoothed"] = "smoothed"
+
+    @classmethod
+    def from_fields(cls, f: Fields, bodies: Sequence[str]) -> ClutchDamper:
+        el = cls(
+            name=f.string("name"),
+            body_a=body_ref(f, "body_a", bodies),
+            body_b=body_ref(f, "body_b", bodies),
+            stage1_stiffness_nm_rad=f.number("stage1_stiffness_nm_rad", ge=0.0),
+            stage2_stiffness_nm_rad=f.number("stage2_stiffness_nm_rad", ge=0.0),
+            transition_angle_rad=f.number("transition_angle_rad", ge=0.0),
+            hysteresis1_nm=f.number("hysteresis1_nm", 0.0, ge=0.0),
+            hysteresis2_nm=f.number("hysteresis2_nm", 0.0, ge=0.0),
+            sigma=f.number("sigma", 1.0e6, gt=0.0),
+            sigma_velocity_s_rad=f.number("sigma_velocity_s_rad", 100.0, gt=0.0),
+            form=f.choice("form", ("exact", "smoothed"), "smoothed"),  # type: ignore[arg-type]
+        )
+        if el.hysteresis1_nm > 2.0 * el.hysteresis2_nm:
+            raise f.error(
+                "hysteresis1_nm",
+                f"must be <= 2 * hysteresis2_nm = {2.0 * el.hysteresis2_nm:g} so that the hysteresis "
+                f"torque opposes the relative motion, got {el.hysteresis1_nm:g}",
+            )
+        f.done()
+        return el
+
+
+@njit(cache=True, inline="always")
+def clutch_stage_region(d: float, phi: float) -> int:
+    """Stage of the exact form at ``d``: +1 above ``phi``, -1 below ``-phi``, else 0."""
+    if d > phi:
+        return 1
+    if d < -phi:
+        return -1
+    return 0
+
+
+@njit(cache=True, inline="always")
+def clutch_torque_exact(
+    d: float, k1: float, k2: float, phi: float, h1: float, h2: float, stage: int, direction: int
+) -> tuple[float, float]:
+    """Exact-form (T_c, T_c2) (N m) in the given stage and direction (eq. 10-11)."""
+    if stage > 0:
+        tc1 = k1 * phi + k2 * (d - phi)  # 004 eq. 10a
+        s_minus = 1.0  # sgn(d - phi), 004 eq. 11a
+    elif stage < 0:
+        tc1 = -k1 * phi + k2 * (d + phi)  # 004 eq. 10c
+        s_minus = -1.0
+    else:
+        tc1 = k1 * d  # 004 eq. 10b
+        s_minus = -1.0
+    s_plus = -1.0 if stage < 0 else 1.0  # sgn(d + phi), 004 eq. 11a
+    if direction > 0:
+        tc2 = 0.5 * h2 + 0.5 * (h2 - h1) * s_minus  # 004 eq. 11 (ddelta > 0)
+    elif direction < 0:
+        tc2 = -0.5 * h2 + 0.5 * (h2 - h1) * s_plus  # 004 eq. 11 (ddelta < 0)
+    else:
+        tc2 = 0.25 * (h2 - h1) * (s_minus + s_plus)  # 004 eq. 12 at xi(ddelta) = 0
+    return tc1 + tc2, tc2  # 004 eq. 9
+
+
+@njit(cache=True, inline="always")
+def clutch_torque_smoothed(
+    d: float, dv: float, k1: float, k2: float, phi: float, h1: float, h2: float, sigma: float, sigma_v: float
+) -> tuple[float, float]:
+    """Smoothed (T_c, T_c2) (N m), 004 eq. 12 with xi of the velocity in the hysteresis terms."""
+    x_m = xi(d - phi, sigma)  # 004 eq. 11b
+    x_p = xi(d + phi, sigma)  # 004 eq. 11b
+    x_v = xi(dv, sigma_v)  # 004 eq. 11b (sign of ddelta_1, eq. 11)
+    tc1 = k2 * d + 0.5 * (k2 - k1) * ((d - phi) * x_m - (d + phi) * x_p)  # 004 eq. 12, stiffness terms
+    tc2 = 0.5 * x_v * h2 + 0.25 * (h2 - h1) * (x_p * (1.0 - x_v) + x_m * (1.0 + x_v))  # 004 eq. 12, hysteresis
+    return tc1 + tc2, tc2  # 004 eq. 9

@@ -1,0 +1,41 @@
+"""Drag: viscous drag of one body to ground (oil churning, bearing drag).
+
+Torque on the body (004 eq. 22a-c)::
+
+    T_D = -c * omega          reported torque T = c * omega (taken from the body)
+
+Units: ``coefficient_nms_rad`` (N m s/rad). Limits: coefficient >= 0.
+Loss power ``c * omega**2`` (W).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..fields import Fields
+from .base import body_ref
+
+__all__ = ["Drag"]
+
+
+@dataclass(frozen=True)
+class Drag:
+    """Viscous drag of ``body`` to ground."""
+
+    TYPE: ClassVar[str] = "drag"
+
+    name: str
+    body: str
+    coefficient_nms_rad: float
+
+    @classmethod
+    def from_fields(cls, f: Fields, bodies: Sequence[str]) -> Drag:
+        el = cls(
+            name=f.string("name"),
+            body=body_ref(f, "body", bodies),
+            coefficient_nms_rad=f.number("coefficient_nms_rad", ge=0.0),
+        )
+        f.done()
+        return el

@@ -1,0 +1,195 @@
+"""Gear mesh: two gears in mesh with backlash, time-varying mesh stiffness and mesh damping.
+
+Along the line of action (body_a = driver with base radius r_a, body_b = driven, r_b)::
+
+    delta = r_a*theta_a - r_b*theta_b          (m, positive when the driver leads; 004 delta_3..5)
+    F     = k(phi) * f(delta, x_b) + c * ddelta * h       (N, positive on the drive flank)
+    tau_a = -r_a * F,  tau_b = +r_b * F,  transmitted torque T = r_a * F
+
+- backlash, exact form (004 eq. 13): ``f = delta - x_b`` (delta > x_b), ``0`` (|delta| <= x_b),
+  ``delta + x_b`` (delta < -x_b); the damping acts only in contact (h = 1 in contact, 0 in the gap).
+  The kernel freezes the contact state inside an RK4 step and locates contact / separation inside
+  the step, so no corner of f lies inside an RK4 stage (see ``kernel.py``).
+- backlash, smoothed form (004 eq. 14): ``f = delta + ((delta-x_b)*xi(delta-x_b) - (delta+x_b)*xi(delta+x_b))/2``
+  with ``xi(x) = 2/pi*atan(sigma_1*x)``; damping weighted by ``h = 1 + (xi(delta-x_b) - xi(delta+x_b))/2``.
+- time-varying stiffness (003 eq. 4, time replaced by the mesh phase ``phi = teeth_a*theta_a``)::
+
+      k(phi) = k_m + sum_r A_r * cos(order_r * phi - phase_r)
+
+- mesh damping (003 eq. 5): ``c = 2*zeta*sqrt(k_m * m_e)``, ``m_e = I_a*I_b / (I_a*r_b**2 + I_b*r_a**2)``
+  (kg), unless ``damping_ns_m`` gives c directly.
+
+Units: radii (m), stiffness (N/m), half backlash x_b (m), sigma_1 (1/m), damping (N s/m).
+Limits: radii > 0, k_m >= 0, ``k_m - sum |A_r| >= 0`` (k never negative), x_b >= 0, zeta >= 0,
+sigma_1 > 0; teeth_a is required when harmonics are given; when both tooth counts are given their
+ratio must match the base-radius ratio within 2 %. Loss power ``c * ddelta**2 * h`` (W).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import ClassVar, Literal
+
+import numpy as np
+from numba import njit
+
+from ..fields import Fields
+from .base import body_ref, xi
+
+__all__ = [
+    "GearMesh",
+    "StiffnessHarmonic",
+    "backlash_exact",
+    "backlash_region",
+    "backlash_smoothed",
+    "mesh_stiffness",
+]
+
+
+@dataclass(frozen=True)
+class StiffnessHarmonic:
+    """One Fourier term of the mesh stiffness over the mesh phase (003 eq. 4)."""
+
+    order: float
+    amplitude_n_m: float
+    phase_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class GearMesh:
+    """Gear pair ``body_a`` (driver) -> ``body_b`` (driven)."""
+
+    TYPE: ClassVar[str] = "gear_mesh"
+
+    name: str
+    body_a: str
+    body_b: str
+    base_radius_a_m: float
+    base_radius_b_m: float
+    stiffness_n_m: float
+    half_backlash_m: float
+    teeth_a: int | None = None
+    teeth_b: int | None = None
+    damping_ratio: float = 0.0
+    damping_ns_m: float | None = None
+    stiffness_harmonics: tuple[StiffnessHarmonic, ...] = ()
+    contact: Literal["exact", "smoothed"] = "smoothed"
+    sigma_1_m: float = 1.0e8
+
+    @classmethod
+    def from_fields(cls, f: Fields, bodies: Sequence[str]) -> GearMesh:
+        harmonics = []
+        for i, raw in enumerate(f.sequence("stiffness_harmonics", [])):
+            h = Fields(raw, f.file, f"{f.key('stiffness_harmonics')}[{i}]")
+            harmonics.append(
+                StiffnessHarmonic(
+                    order=h.number("order", gt=0.0),
+                    amplitude_n_m=h.number("amplitude_n_m"),
+                    phase_rad=h.number("phase_rad", 0.0),
+                )
+            )
+            h.done()
+        teeth_a = f.integer("teeth_a", None, ge=1) if f.get("teeth_a", None) is not None else None
+        teeth_b = f.integer("teeth_b", None, ge=1) if f.get("teeth_b", None) is not None else None
+        damping_ns_m = f.get("damping_ns_m", None)
+        if damping_ns_m is not None:
+            damping_ns_m = f.number("damping_ns_m", ge=0.0)
+            if f.has("damping_ratio"):
+                raise f.error("damping_ns_m", "give either damping_ratio or damping_ns_m, not both")
+        el = cls(
+            name=f.string("name"),
+            body_a=body_ref(f, "body_a", bodies),
+            body_b=body_ref(f, "body_b", bodies),
+            base_radius_a_m=f.number("base_radius_a_m", gt=0.0),
+            base_radius_b_m=f.number("base_radius_b_m", gt=0.0),
+            stiffness_n_m=f.number("stiffness_n_m", ge=0.0),
+            half_backlash_m=f.number("half_backlash_m", ge=0.0),
+            teeth_a=teeth_a,
+            teeth_b=teeth_b,
+            damping_ratio=f.number("damping_ratio", 0.0, ge=0.0),
+            damping_ns_m=damping_ns_m,
+            stiffness_harmonics=tuple(harmonics),
+            contact=f.choice("contact", ("exact", "smoothed"), "smoothed"),  # type: ignore[arg-type]
+            sigma_1_m=f.number("sigma_1_m", 1.0e8, gt=0.0),
+        )
+        if el.body_a == el.body_b:
+            raise f.error("body_b", f"a mesh needs two different bodies, got {el.body_b!r} twice")
+        if harmonics and teeth_a is None:
+            raise f.error("teeth_a", "required key is missing (needed for stiffness_harmonics)")
+        amp = sum(abs(h.amplitude_n_m) for h in harmonics)
+        if amp > el.stiffness_n_m:
+            raise f.error(
+                "stiffness_harmonics",
+                f"sum of |amplitude_n_m| = {amp:g} exceeds stiffness_n_m = {el.stiffness_n_m:g} (k would go negative)",
+            )
+        if teeth_a is not None and teeth_b is not None:
+            ratio_teeth = teeth_b / teeth_a
+            ratio_radii = el.base_radius_b_m / el.base_radius_a_m
+            if abs(ratio_teeth / ratio_radii - 1.0) > 0.02:
+                raise f.error(
+                    "teeth_b",
+                    f"tooth ratio teeth_b/teeth_a = {ratio_teeth:.4g} does not match the base-radius ratio "
+                    f"{ratio_radii:.4g} (2 % tolerance)",
+                )
+        f.done()
+        return el
+
+    def effective_mass_kg(self, inertia_a_kg_m2: float, inertia_b_kg_m2: float) -> float:
+        """m_e = I_a*I_b / (I_a*r_b^2 + I_b*r_a^2) (kg), 003 eq. 5."""
+        ia, ib = inertia_a_kg_m2, inertia_b_kg_m2
+        return ia * ib / (ia * self.base_radius_b_m**2 + ib * self.base_radius_a_m**2)  # 003 eq. 5
+
+    def damping_coefficient_ns_m(self, inertia_a_kg_m2: float, inertia_b_kg_m2: float) -> float:
+        """Mesh damping c (N s/m): ``damping_ns_m`` if given, else 2*zeta*sqrt(k_m*m_e) (003 eq. 5)."""
+        if self.damping_ns_m is not None:
+            return self.damping_ns_m
+        m_e = self.effective_mass_kg(inertia_a_kg_m2, inertia_b_kg_m2)
+        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness_n_m * m_e)  # 003 eq. 5
+
+    def stiffness_at(self, theta_a_rad: float) -> float:
+        """k(phi) (N/m) at driver angle ``theta_a_rad`` (003 eq. 4), plain Python."""
+        phi = (self.teeth_a or 0) * theta_a_rad
+        return self.stiffness_n_m + sum(
+            h.amplitude_n_m * math.cos(h.order * phi - h.phase_rad) for h in self.stiffness_harmonics
+        )  # 003 eq. 4
+
+
+@njit(cache=True, inline="always")
+def backlash_region(d: float, xb: float) -> int:
+    """Contact state at ``d``: +1 drive flank, -1 coast flank, 0 in the gap (004 eq. 13)."""
+    if d > xb:
+        return 1
+    if d < -xb:
+        return -1
+    return 0
+
+
+@njit(cache=True, inline="always")
+def backlash_exact(d: float, xb: float, mode: int) -> tuple[float, float]:
+    """Exact (f, h) in contact state ``mode`` (004 eq. 13); h = 1 in contact, 0 in the gap."""
+    if mode > 0:
+        return d - xb, 1.0  # 004 eq. 13, delta > x_b
+    if mode < 0:
+        return d + xb, 1.0  # 004 eq. 13, delta < -x_b
+    return 0.0, 0.0  # 004 eq. 13, |delta| <= x_b
+
+
+@njit(cache=True, inline="always")
+def backlash_smoothed(d: float, xb: float, sigma: float) -> tuple[float, float]:
+    """Smoothed (f, h) (004 eq. 14); h is the matching smoothed contact indicator."""
+    x_m = xi(d - xb, sigma)  # 004 eq. 11b
+    x_p = xi(d + xb, sigma)  # 004 eq. 11b
+    f = d + 0.5 * ((d - xb) * x_m - (d + xb) * x_p)  # 004 eq. 14
+    h = 1.0 + 0.5 * (x_m - x_p)  # d f/d delta of eq. 14 without the xi' terms
+    return f, h
+
+
+@njit(cache=True, inline="always")
+def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: int) -> float:
+    """k (N/m) at driver angle ``theta_a``; harm rows = (order*teeth_a, amplitude, phase), 003 eq. 4."""
+    k = k_m
+    for j in range(i0, i1):
+        k += harm[j, 1] * math.cos(harm[j, 0] * theta_a - harm[j, 2])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
+    return k

@@ -1,0 +1,53 @@
+"""Shaft: linear torsional spring-damper between two bodies.
+
+Transmitted torque (004 eq. 16-17, plus a viscous term)::
+
+    T = k * (theta_a - theta_b) + c * (omega_a - omega_b)      tau_a = -T, tau_b = +T
+
+Units: ``stiffness_nm_rad`` (N m/rad), ``damping_nms_rad`` (N m s/rad).
+Limits: stiffness >= 0, damping >= 0. Loss power ``c * (omega_a - omega_b)**2`` (W).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import ClassVar
+
+from numba import njit
+
+from ..fields import Fields
+from .base import body_ref
+
+__all__ = ["Shaft", "shaft_torque"]
+
+
+@dataclass(frozen=True)
+class Shaft:
+    """Spring-damper between ``body_a`` and ``body_b``."""
+
+    TYPE: ClassVar[str] = "shaft"
+
+    name: str
+    body_a: str
+    body_b: str
+    stiffness_nm_rad: float
+    damping_nms_rad: float = 0.0
+
+    @classmethod
+    def from_fields(cls, f: Fields, bodies: Sequence[str]) -> Shaft:
+        el = cls(
+            name=f.string("name"),
+            body_a=body_ref(f, "body_a", bodies),
+            body_b=body_ref(f, "body_b", bodies),
+            stiffness_nm_rad=f.number("stiffness_nm_rad", ge=0.0),
+            damping_nms_rad=f.number("damping_nms_rad", 0.0, ge=0.0),
+        )
+        f.done()
+        return el
+
+
+@njit(cache=True, inline="always")
+def shaft_torque(d_rad: float, dv_rad_s: float, k: float, c: float) -> float:
+    """Transmitted torque T (N m) at twist ``d_rad`` and twist rate ``dv_rad_s``."""
+    return k * d_rad + c * dv_rad_s  # 004 eq. 16 (k_S term) + viscous
