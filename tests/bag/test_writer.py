@@ -147,3 +147,27 @@ def test_custom_topic_type(tmp_path: Path) -> None:
         assert r.topics() == {"/extra": ("std_msgs/msg/Header", 1)}
         (_, t, msg), = list(r.messages())
         assert t == 5 and msg.frame_id == "frame"
+
+
+def test_deferred_finalize_runs_even_if_the_write_fails(tmp_path: Path) -> None:
+    path = tmp_path / "bag"
+    w = BagWriter(path)
+    w.open()
+    w.add_topic("/clock")
+    old = signal.signal(signal.SIGINT, lambda *_: w.finalize())
+    try:
+        writer = w._writer
+        assert writer is not None
+
+        def signal_then_fail(*args: Any) -> None:
+            os.kill(os.getpid(), signal.SIGINT)
+            raise OSError("disk full")
+
+        writer.write = signal_then_fail  # type: ignore[method-assign]
+        with pytest.raises(BagError, match="disk full"):
+            w.write("/clock", 3, b"\x00\x01\x00\x00" + bytes(8))
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert w.finalized
+    with BagReader(path) as r:
+        assert r.count("/clock") == 0

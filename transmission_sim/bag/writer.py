@@ -19,15 +19,18 @@ Its ``.mcap`` has no summary section but its completed chunks can still be recov
 ``mcap recover`` or ``ros2 bag reindex``.
 
 Signals: :meth:`BagWriter.finalize` is idempotent and may be called from a signal handler
-(SIGINT/SIGTERM in the recorder). If the handler interrupts a :meth:`~BagWriter.write` of the
-same thread, finalizing is deferred until that write returns, so a record is never cut in half.
+(SIGINT/SIGTERM in the recorder). If the handler interrupts a :meth:`~BagWriter.write` (or
+``add_topic`` / ``set_custom_data``) of the same thread, finalizing is deferred until that call
+returns, so a record is never cut in half.
 Writes from other threads are serialized with finalize by a lock. After finalize, further writes
 raise :class:`BagError`.
 """
 
 from __future__ import annotations
 
+import contextlib
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 from types import TracebackType
 from typing import Final, Literal
@@ -182,7 +185,7 @@ class BagWriter:
         """
         if not isinstance(key, str) or not isinstance(value, str):
             raise BagError(f"{self.path}: custom_data key and value must be str, got {key!r}")
-        with self._lock:
+        with self._busy():
             if self._finalized:
                 raise BagError(f"{self.path}: bag is finalized, cannot set custom_data {key!r}")
             self._custom_data[key] = value
@@ -198,7 +201,7 @@ class BagWriter:
             BagError: Not open, finalized, the type is unknown, or the topic was added with
                 another type.
         """
-        with self._lock:
+        with self._busy():
             writer = self._require_open(topic)
             if msgtype is None:
                 if topic not in TOPICS:
@@ -258,28 +261,20 @@ class BagWriter:
         Raises:
             BagError: Topic not added, bag not open or finalized, or a negative time.
         """
-        with self._lock:
-            self._write_thread = threading.get_ident()
-            self._in_write += 1
+        with self._busy():
+            writer = self._require_open(topic)
+            conn = self._connections.get(topic)
+            if conn is None:
+                raise BagError(f"{self.path}: topic {topic!r} was not added (add_topic first)")
+            time_ns = int(log_time_ns)
+            if time_ns < 0:
+                raise BagError(f"{self.path}: topic {topic!r}: negative log time {time_ns} ns")
+            data = cdr_bytes if isinstance(cdr_bytes, bytes) else bytes(cdr_bytes)
             try:
-                writer = self._require_open(topic)
-                conn = self._connections.get(topic)
-                if conn is None:
-                    raise BagError(f"{self.path}: topic {topic!r} was not added (add_topic first)")
-                time_ns = int(log_time_ns)
-                if time_ns < 0:
-                    raise BagError(f"{self.path}: topic {topic!r}: negative log time {time_ns} ns")
-                data = cdr_bytes if isinstance(cdr_bytes, bytes) else bytes(cdr_bytes)
-                try:
-                    writer.write(conn, time_ns, data)
-                except (WriterError, OSError) as err:
-                    raise BagError(f"{self.path}: topic {topic!r}: write failed: {err}") from err
-                self._counts[topic] += 1
-            finally:
-                self._in_write -= 1
-            if self._finalize_pending and not self._in_write:
-                self._finalize_pending = False
-                self._finalize_locked()
+                writer.write(conn, time_ns, data)
+            except (WriterError, OSError) as err:
+                raise BagError(f"{self.path}: topic {topic!r}: write failed: {err}") from err
+            self._counts[topic] += 1
 
     def write_message(self, topic: str, log_time_ns: int, msg: object) -> None:
         """Serialize the rosbags message object ``msg`` to CDR and :meth:`write` it.
@@ -298,6 +293,20 @@ class BagWriter:
         except Exception as err:
             raise BagError(f"{self.path}: topic {topic!r}: cannot serialize {msgtype}: {err}") from err
         self.write(topic, log_time_ns, bytes(data))
+
+    @contextlib.contextmanager
+    def _busy(self) -> Iterator[None]:
+        """Hold the lock and mark this thread busy; run a deferred finalize on the way out."""
+        with self._lock:
+            self._write_thread = threading.get_ident()
+            self._in_write += 1
+            try:
+                yield
+            finally:
+                self._in_write -= 1
+                if self._finalize_pending and not self._in_write:
+                    self._finalize_pending = False
+                    self._finalize_locked()
 
     def _require_open(self, topic: str) -> Writer:
         if self._finalized:
