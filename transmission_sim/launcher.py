@@ -46,6 +46,7 @@ class RunSummary:
     domain_id: int
     interrupted: bool = False
     failures: list[str] = field(default_factory=list)
+    peak_rss_mb: dict[str, float] = field(default_factory=dict)
 
     def to_text(self) -> str:
         lines = [
@@ -57,6 +58,7 @@ class RunSummary:
             f"bag              {self.bag_path}",
         ]
         lines += [f"  {topic:<26} {count} messages" for topic, count in sorted(self.message_counts.items())]
+        lines += ["peak RSS         " + ", ".join(f"{n} {mb:.0f} MB" for n, mb in self.peak_rss_mb.items())]
         return "\n".join(lines)
 
 
@@ -94,6 +96,17 @@ def _bag_counts(bag: Path) -> dict[str, int]:
 
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in meta["topics_with_message_count"]}
+
+
+def peak_rss_mb(pid: int) -> float | None:
+    """Peak resident set size (VmHWM) of a live process, MB; None once it is gone."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
 
 
 def _tail(path: Path, lines: int = 6) -> str:
@@ -134,6 +147,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
 
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     failures: list[str] = []
+    peaks: dict[str, float] = {}
     t_start = time.monotonic()
     try:
         for name in NODE_ORDER:
@@ -148,6 +162,10 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         while True:
             time.sleep(0.05)
             now = time.monotonic()
+            for name, p in procs.items():
+                rss = peak_rss_mb(p.pid) if p.poll() is None else None
+                if rss is not None:
+                    peaks[name] = max(peaks.get(name, 0.0), rss)
             for name, after in list(killed.items()):
                 if now - t_start >= after and procs[name].poll() is None:
                     procs[name].kill()
@@ -196,7 +214,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         wall_time_s=float(integ.get("wall_time_s", time.monotonic() - t_start)),
         real_time_factor=float(integ.get("real_time_factor", 0.0)),
         bag_path=out, message_counts=counts, domain_id=domain_id,
-        interrupted=bool(interrupted["signal"]), failures=failures)
+        interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks)
     if out.exists():
         (out / "run_summary.json").write_text(json.dumps({**summary.__dict__, "bag_path": str(out)}, indent=2) + "\n")
     if failures:
