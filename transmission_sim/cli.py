@@ -83,7 +83,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists():
         raise FileExistsError(f"{out}: output already exists; choose a new --out")
-    summary = simulate(scenario, out)
+    summary = simulate(scenario, out, overrides=_overrides(args))
     print(f"steps            {summary.steps}\nsim time         {summary.sim_time_s:.3f} s\n"
           f"wall time        {summary.wall_time_s:.3f} s\nreal-time factor {summary.real_time_factor:.3f}\n"
           f"bag              {summary.bag_path}")

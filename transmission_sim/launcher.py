@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from transmission_sim.simulate import run_metadata
+
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "driveline_integrator")
 INTEGRATOR = "driveline_integrator"
 
@@ -135,7 +137,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     summary_file = logs / "integrator_summary.json"
     extra = {
         "recorder": {"bag": str(out), "final_step": n_steps - 1,
-                     "complete_topics": "/driveline/state,/housing/acceleration"},
+                     "complete_topics": "/driveline/state,/housing/acceleration",
+                     "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
         "driveline_integrator": {"summary": str(summary_file)},
     }
     procs: dict[str, subprocess.Popen[bytes]] = {}

@@ -42,7 +42,22 @@ class SimulateSummary:
         return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
 
-def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | None = None) -> SimulateSummary:
+def run_metadata(scenario: Any, overrides: dict[str, Any] | None = None) -> dict[str, str]:
+    """``custom_data`` written into metadata.yaml of every bag: what made it, how to index it."""
+    import json
+
+    from transmission_sim.analysis.series import SKIP_KEY
+
+    return {
+        "transmission_sim.scenario": str(scenario.name),
+        "transmission_sim.scenario_path": str(scenario.source_path),
+        "transmission_sim.overrides": json.dumps(overrides or {}, sort_keys=True),
+        SKIP_KEY: repr(float(scenario.indices.skip_s)),
+    }
+
+
+def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | None = None,
+             overrides: dict[str, Any] | None = None) -> SimulateSummary:
     """Run ``scenario`` offline into the bag directory ``out`` (must not exist)."""
     run = scenario.run
     model = compile_model(scenario.model, contact=run.contact, sigma_1_m=run.sigma_1_m)
@@ -63,6 +78,8 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
     with BagWriter(out) as writer:
         for topic in ("/clock", "/engine/excitation", "/tcu/command", "/driveline/state", "/housing/acceleration"):
             writer.add_topic(topic, TOPICS[topic])
+        for key, value in run_metadata(scenario, overrides).items():
+            writer.set_custom_data(key, value)
         try:
             for k in range(n_steps):
                 t_ns = k * step_ns

@@ -8,11 +8,13 @@ CDR), so recording costs no deserialization. log_time = sim time: the message's 
 The bag is finalized (metadata.yaml written) when the last step has arrived on every
 ``complete_topics`` topic, or on SIGINT / SIGTERM, or when the node fails: what was recorded is
 kept. Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
-exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated).
+exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated), ``custom_data``
+(JSON object of strings for metadata.yaml).
 """
 
 from __future__ import annotations
 
+import json
 import struct
 import sys
 from typing import Any
@@ -64,11 +66,14 @@ class Recorder(Node):
         path = str(self.declare_parameter("bag", "").value)
         self.final_step = int(self.declare_parameter("final_step", -1).value)
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
+        custom = json.loads(str(self.declare_parameter("custom_data", "{}").value))
         self.complete_topics = [t for t in complete.split(",") if t]
         if not path:
             raise ValueError("parameter 'bag': no output directory given")
         self.writer = BagWriter(path)
         self.writer.open()
+        for key, value in custom.items():
+            self.writer.set_custom_data(str(key), str(value))
         self.last_step = {t: -1 for t in self.complete_topics}
         self.subs = []
         for topic, cls in CLASSES.items():
