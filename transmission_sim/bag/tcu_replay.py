@@ -48,7 +48,8 @@ class TcuBagSchedule:
         with BagReader(self.path) as reader:
             if TOPIC not in reader.topics():
                 raise BagError(f"{self.path}: no {TOPIC} topic to replay (topics: {', '.join(reader.topics())})")
-            pairs = sorted((_stamp_ns(msg), tcu_input_from_msg(msg)) for _, _, msg in reader.messages([TOPIC]))
+            pairs = sorted(((_stamp_ns(msg), tcu_input_from_msg(msg)) for _, _, msg in reader.messages([TOPIC])),
+                           key=lambda pair: pair[0])
         if not pairs:
             raise BagError(f"{self.path}: {TOPIC} holds no message")
         self._stamps = [p[0] for p in pairs]

@@ -44,7 +44,7 @@ __all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "rhs"]
 MAX_EVENTS = 8
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rhs(y, dy, mesh_force, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m):
     """dy = f(y); also writes the mesh force F (N) of every mesh into ``mesh_force``."""
     (
@@ -210,7 +210,7 @@ def hermite_root(g0, v0, g1, v1):
     return hi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rk4(y, k1, hh, y_out, k2, k3, k4, yt, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m):
     """One classical RK4 step of size hh from (y, k1 = f(y)) into y_out."""
     ny = y.shape[0]
