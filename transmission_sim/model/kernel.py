@@ -44,9 +44,16 @@ __all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "rhs"]
 MAX_EVENTS = 8
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rhs(y, dy, mesh_force, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m):
     """dy = f(y); also writes the mesh force F (N) of every mesh into ``mesh_force``."""
+    _rhs(y, dy, mesh_force, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)
+
+
+@njit(cache=True, inline="always")
+def _rhs(y, dy, mesh_force, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m):
+    """Body of :func:`rhs`, inlined at its (few) call sites: the call overhead of the model tuple
+    is larger than the right-hand side itself."""
     (
         inv_inertia,
         shaft_body,
@@ -210,23 +217,27 @@ def hermite_root(g0, v0, g1, v1):
     return hi
 
 
-@njit(cache=True, inline="always")
-def _rk4(y, k1, hh, y_out, k2, k3, k4, yt, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m):
-    """One classical RK4 step of size hh from (y, k1 = f(y)) into y_out."""
+@njit(cache=True)
+def _rk4(y, k1, hh, y_out, kk, yt, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m):
+    """One classical RK4 step of size hh from (y, k1 = f(y)) into y_out (kk: (4, ny) scratch;
+    y_out may be y)."""
     ny = y.shape[0]
-    half = 0.5 * hh
+    acc = kk[3]
     for i in range(ny):
-        yt[i] = y[i] + half * k1[i]
-    rhs(yt, k2, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m)
-    for i in range(ny):
-        yt[i] = y[i] + half * k2[i]
-    rhs(yt, k3, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m)
-    for i in range(ny):
-        yt[i] = y[i] + hh * k3[i]
-    rhs(yt, k4, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m)
+        acc[i] = k1[i]
+    for stage in range(3):
+        c = 0.5 * hh if stage < 2 else hh
+        prev = k1 if stage == 0 else kk[stage - 1]
+        for i in range(ny):
+            yt[i] = y[i] + c * prev[i]
+        ks = kk[stage]
+        _rhs(yt, ks, mfs, mesh_mode, clutch_stage, clutch_dir, eb, em, eo, ea, ep, m)
+        w = 2.0 if stage < 2 else 1.0
+        for i in range(ny):
+            acc[i] += w * ks[i]
     sixth = hh / 6.0
     for i in range(ny):
-        y_out[i] = y[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+        y_out[i] = y[i] + sixth * acc[i]
 
 
 @njit(cache=True, inline="always")
@@ -362,10 +373,11 @@ def advance(
     k1 = work[0]
     k2 = work[1]
     k3 = work[2]
-    k4 = work[3]
-    yt = work[4]
-    y1 = work[5]
-    f1 = work[6]
+    k4 = work[4]
+    kk = work[1:5]  # k2, k3, k4 and the RK4 accumulator of _rk4
+    yt = work[5]
+    y1 = work[6]
+    f1 = work[7]
     mfw = np.empty((3, max(nm, 1)))
     mf0 = mfw[0]
     mf1 = mfw[1]
@@ -380,12 +392,35 @@ def advance(
             exact = True
     n_events = 0
     if not exact:
+        # plain RK4; the four stages share one inlined copy of the right-hand side
+        acc4 = k4
         for i in range(n_sub):
-            rhs(y, k1, mf0, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)
-            if i % sub_per_sample == 0:
-                _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, mesh_body, mesh_par, n)
-            _rk4(y, k1, h, y, k2, k3, k4, yt, mfs, mesh_mode, clutch_stage, clutch_dir,
-                 eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)  # fmt: skip
+            for stage in range(4):
+                if stage == 0:
+                    for q in range(ny):
+                        yt[q] = y[q]
+                    ks = k1
+                else:
+                    c = 0.5 * h if stage < 3 else h
+                    prev = k1 if stage == 1 else (k2 if stage == 2 else k3)
+                    for q in range(ny):
+                        yt[q] = y[q] + c * prev[q]
+                    ks = k2 if stage == 1 else (k3 if stage == 2 else y1)
+                _rhs(yt, ks, mf0 if stage == 0 else mfs, mesh_mode, clutch_stage, clutch_dir,
+                     eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)  # fmt: skip
+                if stage == 0:
+                    if i % sub_per_sample == 0:
+                        _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force,
+                                mesh_body, mesh_par, n)  # fmt: skip
+                    for q in range(ny):
+                        acc4[q] = k1[q]
+                else:
+                    w = 2.0 if stage < 3 else 1.0
+                    for q in range(ny):
+                        acc4[q] += w * ks[q]
+            sixth = h / 6.0
+            for q in range(ny):
+                y[q] += sixth * acc4[q]
         return 0
     rhs(y, k1, mf0, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)
     for i in range(n_sub):
@@ -394,7 +429,7 @@ def advance(
         rem = h
         nev = 0
         while True:
-            _rk4(y, k1, rem, y1, k2, k3, k4, yt, mfs, mesh_mode, clutch_stage, clutch_dir,
+            _rk4(y, k1, rem, y1, kk, yt, mfs, mesh_mode, clutch_stage, clutch_dir,
                  eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)  # fmt: skip
             rhs(y1, f1, mf1, mesh_mode, clutch_stage, clutch_dir, eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)
             s = _find_event(y, k1, y1, f1, rem, mesh_mode, clutch_stage, clutch_dir, m, ev)
@@ -413,7 +448,7 @@ def advance(
                 break
             hs = s * rem
             if hs > 0.0:
-                _rk4(y, k1, hs, y, k2, k3, k4, yt, mfs, mesh_mode, clutch_stage, clutch_dir,
+                _rk4(y, k1, hs, y, kk, yt, mfs, mesh_mode, clutch_stage, clutch_dir,
                      eng_body, eng_mean, eng_order, eng_amp, eng_phase, m)  # fmt: skip
             if ev[0] == 0:
                 mesh_mode[ev[1]] = ev[2]
