@@ -18,7 +18,8 @@ sum_r A_r`` far above the modes (mass line).
 
 **Continuous impulse response** of the same path (inverse Laplace transform of A(s), t >= 0)::
 
-    a_imp(t) = sum_r A_r * ( delta(t) - exp(-s_r t) * (2 s_r cos(w_d t) + (w_r^2 - 2 s_r^2)/w_d sin(w_d t)) )
+    a_imp(t) = sum_r A_r * ( delta(t)
+                             - exp(-s_r t) * (2 s_r cos(w_d t) + (w_r^2 - 2 s_r^2) / w_d * sin(w_d t)) )
 
 with ``s_r = zeta_r w_r``, ``w_d = w_r sqrt(1 - zeta_r^2)`` (:func:`modal_impulse_response`).
 
@@ -46,8 +47,11 @@ and band-limiting a jump leaves a Gibbs pre-ringing of order ``0.09 * 2 zeta_r w
 half is dropped and its sum folded into ``h[0]`` (the last step above), which keeps the static
 gain exactly 0 (the large mean mesh force must not produce a mean acceleration). The price is a
 small error that grows with ``zeta_r f_r dt`` and towards Nyquist: for a 2 kHz, 3 % mode at 20 kHz,
-|H_fir/A - 1| ~ 2e-4 at resonance, ~4e-3 at 1 kHz and 5 kHz; for a 5 kHz, 5 % mode ~5e-3 at
-resonance. Raise the output rate if that matters.
+|H_fir/A - 1| ~ 2e-4 at resonance, ~4e-3 at 1 kHz, ~6e-3 at 5 kHz; for a 5 kHz, 5 % mode ~5e-3 at
+resonance and ~2 % off resonance. Against the exact response to a band-limited force (0-4 kHz,
+tests/housing/test_lsim.py) the relative RMS error is 3e-4 (1 kHz, 2 %) to 6e-4 (1.5 kHz, 3 %).
+This is still far better than a first-order-hold discretisation on the same grid (~(w dt)^2/12,
+3 % at 2 kHz). Raise the output rate if that matters.
 
 **Limits.** Every mode must lie within the band the sample rate represents: upper half-power
 frequency ``f_r (1 + zeta_r) < 1 / (2 dt)``, else :class:`HousingError`. ``0 < zeta_r < 1``.
@@ -66,7 +70,7 @@ FRF set file (YAML)
     name: synthetic_mt_housing           # "synthetic..." = not measured (HousingAcceleration.msg)
     description: SYNTHETIC, NOT MEASURED ...
     source: free text                    # optional
-    inputs: [headset, engaged_3rd, unloaded_od]   # force inputs = gear-mesh names of the model
+    inputs: [headset, gear_3rd, gear_unloaded]   # force inputs = gear-mesh names of the model
     outputs: [p1_x, p1_y, p1_z]                   # acceleration channels (m/s^2)
     paths:                                        # exactly one per (input, output) pair
       - input: headset
@@ -80,6 +84,7 @@ Every error is a :class:`HousingError` whose message is ``"<file>: <key>: <probl
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -255,7 +260,8 @@ def modal_impulse_response(
         wd = wr * math.sqrt(1.0 - m.damping_ratio**2)
         a = m.modal_constant_m_s2_n
         feedthrough += a
-        smooth -= a * np.exp(-sr * tc) * (2.0 * sr * np.cos(wd * tc) + (wr**2 - 2.0 * sr**2) / wd * np.sin(wd * tc))
+        oscillation = 2.0 * sr * np.cos(wd * tc) + (wr**2 - 2.0 * sr**2) / wd * np.sin(wd * tc)
+        smooth -= a * np.exp(-sr * tc) * oscillation
     return feedthrough, np.where(causal, smooth, 0.0)
 
 
@@ -266,6 +272,27 @@ def modal_impulse_response(
 _TOP_KEYS = {"name", "description", "source", "inputs", "outputs", "paths"}
 _PATH_KEYS = {"input", "output", "modes"}
 _MODE_KEYS = {"natural_frequency_hz", "damping_ratio", "modal_constant_m_s2_n"}
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader with YAML 1.2 floats (``2e-2`` is a float, not a string as in YAML 1.1)."""
+
+
+_Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:float"]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
 
 
 def load_frf_set(path: str | Path) -> FrfSet:
@@ -280,7 +307,7 @@ def load_frf_set(path: str | Path) -> FrfSet:
     except OSError as err:
         raise HousingError(path, "<file>", f"cannot read: {err.strerror or err}") from err
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
     except yaml.YAMLError as err:
         raise HousingError(path, "<file>", f"invalid YAML: {err}") from err
     return frf_set_from_mapping(raw, file=str(path))
@@ -288,7 +315,7 @@ def load_frf_set(path: str | Path) -> FrfSet:
 
 def frf_set_from_mapping(raw: object, file: str = _MEMORY) -> FrfSet:
     """Validate an already parsed FRF set mapping; ``file`` is used in error messages."""
-    top = _mapping(raw, file, "<root>", _TOP_KEYS, required={"name", "description", "inputs", "outputs", "paths"})
+    top = _mapping(raw, file, "<root>", _TOP_KEYS, required=_TOP_KEYS - {"source"})
     name = _text(top["name"], file, "name")
     description = _text(top["description"], file, "description")
     source = _text(top.get("source", ""), file, "source", allow_empty=True)
@@ -305,9 +332,11 @@ def frf_set_from_mapping(raw: object, file: str = _MEMORY) -> FrfSet:
         inp = _text(e["input"], file, f"{key}.input")
         out = _text(e["output"], file, f"{key}.output")
         if inp not in inputs:
-            raise HousingError(file, f"{key}.input", f"unknown input {inp!r} (inputs: {', '.join(inputs)})")
+            known = ", ".join(inputs)
+            raise HousingError(file, f"{key}.input", f"unknown input {inp!r} (inputs: {known})")
         if out not in outputs:
-            raise HousingError(file, f"{key}.output", f"unknown output {out!r} (outputs: {', '.join(outputs)})")
+            known = ", ".join(outputs)
+            raise HousingError(file, f"{key}.output", f"unknown output {out!r} (outputs: {known})")
         if (inp, out) in table:
             raise HousingError(file, key, f"second path {inp} -> {out} (first: {table[(inp, out)].key})")
         raw_modes = e["modes"]
@@ -317,18 +346,21 @@ def frf_set_from_mapping(raw: object, file: str = _MEMORY) -> FrfSet:
         table[(inp, out)] = FrfPath(inp, out, modes, key)
     missing = [f"{i} -> {o}" for o in outputs for i in inputs if (i, o) not in table]
     if missing:
-        raise HousingError(file, "paths", f"missing paths (give modes: [] for none): {', '.join(missing)}")
+        raise HousingError(file, "paths", "missing paths (give modes: [] for none): " + ", ".join(missing))
     paths = tuple(tuple(table[(i, o)] for i in inputs) for o in outputs)
     return FrfSet(name, description, source, file, inputs, outputs, paths)
 
 
-def _mapping(raw: object, file: str, key: str, allowed: set[str], required: set[str]) -> Mapping[str, Any]:
+def _mapping(
+    raw: object, file: str, key: str, allowed: set[str], required: set[str]
+) -> Mapping[str, Any]:
     if not isinstance(raw, Mapping):
         raise HousingError(file, key, f"expected a mapping, got {type(raw).__name__}")
     prefix = "" if key == "<root>" else f"{key}."
     for k in raw:
         if k not in allowed:
-            raise HousingError(file, f"{prefix}{k}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
+            known = ", ".join(sorted(allowed))
+            raise HousingError(file, f"{prefix}{k}", f"unknown key (allowed: {known})")
     for k in sorted(required):
         if k not in raw:
             raise HousingError(file, f"{prefix}{k}", "required key is missing")
@@ -387,20 +419,19 @@ def _check_band(frf_set: FrfSet, sample_period_s: float, taps: int) -> None:
                     raise HousingError(
                         frf_set.file,
                         f"{key}.natural_frequency_hz",
-                        f"mode at {m.natural_frequency_hz:g} Hz (upper half-power {upper_hz:g} Hz) is not "
-                        f"below the Nyquist frequency {nyquist_hz:g} Hz of sample period "
+                        f"mode at {m.natural_frequency_hz:g} Hz (upper half-power {upper_hz:g} Hz) "
+                        f"is not below the Nyquist frequency {nyquist_hz:g} Hz of sample period "
                         f"{sample_period_s:g} s; raise the housing output rate",
                     )
                 sigma = m.damping_ratio * 2.0 * np.pi * m.natural_frequency_hz
                 if math.exp(-sigma * t_taper_s) > DECAY_LIMIT:
-                    need = math.ceil(
-                        -math.log(DECAY_LIMIT) / sigma / sample_period_s * TAPER_FRACTION / (TAPER_FRACTION - 1)
-                    )
+                    decay_samples = -math.log(DECAY_LIMIT) / sigma / sample_period_s
+                    need = math.ceil(decay_samples * TAPER_FRACTION / (TAPER_FRACTION - 1))
                     raise HousingError(
                         frf_set.file,
                         key,
-                        f"mode at {m.natural_frequency_hz:g} Hz, damping {m.damping_ratio:g} does not decay "
-                        f"to {DECAY_LIMIT:g} within taps={taps}; use taps >= {need}",
+                        f"mode at {m.natural_frequency_hz:g} Hz, damping {m.damping_ratio:g} does "
+                        f"not decay to {DECAY_LIMIT:g} within taps={taps}; use taps >= {need}",
                     )
 
 
@@ -531,9 +562,8 @@ class HousingEstimator:
         n_in = len(frf_set.inputs)
         self._n_in = n_in
         # Row-major kernel for one window: window[k', i] = F_i[n - (taps-1) + k'] meets h[taps-1-k'].
-        self._kernel = np.ascontiguousarray(
-            self.impulse_response[::-1].transpose(0, 2, 1).reshape(self.taps * n_in, len(self.output_names))
-        )
+        flipped = self.impulse_response[::-1].transpose(0, 2, 1)  # (taps, n_in, n_out)
+        self._kernel = np.ascontiguousarray(flipped.reshape(self.taps * n_in, len(self.output_names)))
         self._scratch = np.empty((_CHUNK, self.taps * n_in))  # contiguous copy of <= _CHUNK windows
         self._capacity = 0
         self._buffer = np.zeros((0, n_in))
@@ -571,16 +601,16 @@ class HousingEstimator:
         """
         f = np.asarray(forces, dtype=float)
         if f.ndim != 2 or f.shape[1] != len(self.input_names):
-            raise HousingError(
-                self.frf_set.file, "forces", f"expected shape (samples, {len(self.input_names)}), got {f.shape}"
-            )
+            expected = f"(samples, {len(self.input_names)})"
+            raise HousingError(self.frf_set.file, "forces", f"expected shape {expected}, got {f.shape}")
         if not np.isfinite(f).all():
             raise HousingError(self.frf_set.file, "forces", "non-finite mesh force")
         n = f.shape[0]
         if out is None:
             out = np.empty((n, len(self.output_names)))
         elif out.shape != (n, len(self.output_names)) or out.dtype != np.float64 or not out.flags.c_contiguous:
-            raise HousingError(self.frf_set.file, "out", f"expected C-contiguous float64 {(n, len(self.output_names))}")
+            expected = (n, len(self.output_names))
+            raise HousingError(self.frf_set.file, "out", f"expected a C-contiguous float64 array {expected}")
         if n == 0:
             return out
         if n > self._capacity:
@@ -621,7 +651,8 @@ def housing_acceleration(
     cols = _input_columns(frf_set, input_names)
     f = np.asarray(forces_full, dtype=float)
     if f.ndim != 2 or f.shape[1] != len(tuple(input_names)):
-        raise HousingError(frf_set.file, "forces_full", f"expected shape (samples, {len(tuple(input_names))}), got {f.shape}")
+        expected = f"(samples, {len(tuple(input_names))})"
+        raise HousingError(frf_set.file, "forces_full", f"expected shape {expected}, got {f.shape}")
     if not np.isfinite(f).all():
         raise HousingError(frf_set.file, "forces_full", "non-finite mesh force")
     h = impulse_responses(frf_set, sample_period_s, taps)
