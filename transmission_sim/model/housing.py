@@ -42,8 +42,8 @@ decayed (each mode's envelope ``exp(-s_r t)`` at the start of the taper must be 
 :class:`HousingError` asking for more taps), so the wrapped tail is negligible. The second half
 holds the *non-causal* part of the band-limited response: because an inertance does not fall off
 at high frequency, the continuous response has a jump ``-2 sum_r zeta_r w_r A_r`` at ``t = 0+``,
-and band-limiting a jump leaves a Gibbs pre-ringing of order ``0.09 * 2 zeta_r w_r dt A_r`` at
-``n = -1`` decaying like ``1/|n|``. A streaming estimator cannot use future forces, so the second
+and band-limiting a jump leaves a Gibbs pre-ringing at negative lags, alternating, decaying like
+``1/|n|``, whose first sample is ~0.1-0.2 of the per-sample jump ``2 zeta_r w_r dt A_r``. A streaming estimator cannot use future forces, so the second
 half is dropped and its sum folded into ``h[0]`` (the last step above), which keeps the static
 gain exactly 0 (the large mean mesh force must not produce a mean acceleration). The price is a
 small error that grows with ``zeta_r f_r dt`` and towards Nyquist: for a 2 kHz, 3 % mode at 20 kHz,
@@ -608,8 +608,9 @@ class HousingEstimator:
         n = f.shape[0]
         if out is None:
             out = np.empty((n, len(self.output_names)))
-        elif out.shape != (n, len(self.output_names)) or out.dtype != np.float64 or not out.flags.c_contiguous:
-            expected = (n, len(self.output_names))
+        elif out.shape != (expected := (n, len(self.output_names))) or out.dtype != np.float64 or not (
+            out.flags.c_contiguous
+        ):
             raise HousingError(self.frf_set.file, "out", f"expected a C-contiguous float64 array {expected}")
         if n == 0:
             return out
