@@ -25,7 +25,7 @@ couplings:
   - {type: clutch_damper, name: clutch, body_a: flywheel, body_b: hub,   # 004 eq. 9-12
      stage1_stiffness_nm_rad: 77.82, stage2_stiffness_nm_rad: 778.2,
      transition_angle_rad: 0.148353,    # 8.5 deg
-     hysteresis1_nm: 1.0, hysteresis2_nm: 3.0, sigma: 1.0e+06}
+     hysteresis1_nm: 2.0, hysteresis2_nm: 4.0, sigma: 1.0e+06}
   - {type: shaft, name: input_shaft, body_a: hub, body_b: input,
      stiffness_nm_rad: 100000.0, damping_nms_rad: 0.613}   # k_s; damping ratio 0.02 on mode 2
   - {type: gear_mesh, name: headset, body_a: input, body_b: counter,   # k_GH, R_HI/R_HO

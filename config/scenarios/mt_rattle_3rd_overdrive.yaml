@@ -23,14 +23,15 @@ engine:
   body: flywheel
   mean_torque_nm: 5.39211   # = sum of the viscous drags at 950 rpm (k_c1 * 3.97 deg)
   # 004 eq. 21, firing frequency = 3rd crank order (V6 four-stroke); 6 of the 24
-  # harmonics, T_pj = T_p1 / j, T_p1 set for Table 5's 0.59-7.35 deg clutch range (linear).
+  # harmonics, T_pj = T_p1 / j, T_p1 set for Table 5's 0.59-7.35 deg clutch range (linear);
+  # phase pi/2 (cosine) so the start from static equilibrium does not kick the flywheel speed.
   harmonics:
-    - {order: 3, amplitude_nm: 570.7, phase_rad: 0.0}
-    - {order: 6, amplitude_nm: 285.4, phase_rad: 0.0}
-    - {order: 9, amplitude_nm: 190.2, phase_rad: 0.0}
-    - {order: 12, amplitude_nm: 142.7, phase_rad: 0.0}
-    - {order: 15, amplitude_nm: 114.1, phase_rad: 0.0}
-    - {order: 18, amplitude_nm: 95.12, phase_rad: 0.0}
+    - {order: 3, amplitude_nm: 545.5, phase_rad: 1.5708}
+    - {order: 6, amplitude_nm: 272.7, phase_rad: 1.5708}
+    - {order: 9, amplitude_nm: 181.8, phase_rad: 1.5708}
+    - {order: 12, amplitude_nm: 136.4, phase_rad: 1.5708}
+    - {order: 15, amplitude_nm: 109.1, phase_rad: 1.5708}
+    - {order: 18, amplitude_nm: 90.91, phase_rad: 1.5708}
 initial:
   speed_rpm: 950            # Table 2 'severe rattle' speed
   static_equilibrium: true
