@@ -516,7 +516,7 @@ def coupling_outputs(y, mesh_mode, clutch_stage, clutch_dir, coupling_kind, coup
                     clutch_par[j, 5], clutch_par[j, 6],
                 )  # fmt: skip
             out_torque[c] = t
-            out_loss[c] = t2 * dv
+            out_loss[c] = t2 * dv  # friction part only (clutch_damper.py)
         elif kind == 2:
             a = mesh_body[j, 0]
             b = mesh_body[j, 1]

@@ -25,10 +25,14 @@ The velocity smoothing acts like a viscous damper of ``H2*sigma_v/pi`` (N m s/ra
 is stable only while ``substep * H2 * sigma_v / (pi * I_min) < ~2.8``, hence its own, much smaller,
 ``sigma_velocity_s_rad`` (default 100 s/rad) instead of the paper's sigma = 1e6.
 
-Units: stiffness (N m/rad), transition angle (rad), hysteresis (N m, full loop width per stage),
-``sigma`` (1/rad), ``sigma_velocity_s_rad`` (s/rad).
-Limits: stiffnesses >= 0, transition angle >= 0, 0 <= H1 <= 2*H2 (so T_c2 always opposes ddelta_1,
-loss power ``T_c2 * ddelta_1 >= 0``), sigma > 0.
+Loss power: in the second stage eq. 11 is not centred on zero: its mean of the two loci,
+``T_c2(d, 0) = (H2-H1)/4 * (sgn(d-phi) + sgn(d+phi))``, depends on d only and is a conservative
+(stored-energy) step. Only the friction part ``T_f = T_c2(d, dd) - T_c2(d, 0)`` (= +-H1/2 in stage 1,
++-H2/2 in stage 2; between those in the smoothed form) dissipates: loss power ``T_f * dd >= 0``.
+
+Units: stiffness (N m/rad), transition angle (rad), hysteresis H1, H2 (N m, loop width of each
+stage), ``sigma`` (1/rad), ``sigma_velocity_s_rad`` (s/rad).
+Limits: stiffnesses >= 0, transition angle >= 0, H1 >= 0, H2 >= 0, sigmas > 0.
 """
 
 from __future__ import annotations
@@ -78,12 +82,6 @@ class ClutchDamper:
             sigma_velocity_s_rad=f.number("sigma_velocity_s_rad", 100.0, gt=0.0),
             form=f.choice("form", ("exact", "smoothed"), "smoothed"),  # type: ignore[arg-type]
         )
-        if el.hysteresis1_nm > 2.0 * el.hysteresis2_nm:
-            raise f.error(
-                "hysteresis1_nm",
-                f"must be <= 2 * hysteresis2_nm = {2.0 * el.hysteresis2_nm:g} so that the hysteresis "
-                f"torque opposes the relative motion, got {el.hysteresis1_nm:g}",
-            )
         f.done()
         return el
 
@@ -102,7 +100,7 @@ def clutch_stage_region(d: float, phi: float) -> int:
 def clutch_torque_exact(
     d: float, k1: float, k2: float, phi: float, h1: float, h2: float, stage: int, direction: int
 ) -> tuple[float, float]:
-    """Exact-form (T_c, T_c2) (N m) in the given stage and direction (eq. 10-11)."""
+    """Exact-form (T_c, T_f) (N m) in the given stage and direction (eq. 10-11); T_f = friction part."""
     if stage > 0:
         tc1 = k1 * phi + k2 * (d - phi)  # 004 eq. 10a
         s_minus = 1.0  # sgn(d - phi), 004 eq. 11a
@@ -113,23 +111,25 @@ def clutch_torque_exact(
         tc1 = k1 * d  # 004 eq. 10b
         s_minus = -1.0
     s_plus = -1.0 if stage < 0 else 1.0  # sgn(d + phi), 004 eq. 11a
+    tc2_mid = 0.25 * (h2 - h1) * (s_minus + s_plus)  # 004 eq. 12 at xi(ddelta) = 0 (mean of both loci)
     if direction > 0:
         tc2 = 0.5 * h2 + 0.5 * (h2 - h1) * s_minus  # 004 eq. 11 (ddelta > 0)
     elif direction < 0:
         tc2 = -0.5 * h2 + 0.5 * (h2 - h1) * s_plus  # 004 eq. 11 (ddelta < 0)
     else:
-        tc2 = 0.25 * (h2 - h1) * (s_minus + s_plus)  # 004 eq. 12 at xi(ddelta) = 0
-    return tc1 + tc2, tc2  # 004 eq. 9
+        tc2 = tc2_mid
+    return tc1 + tc2, tc2 - tc2_mid  # 004 eq. 9
 
 
 @njit(cache=True, inline="always")
 def clutch_torque_smoothed(
     d: float, dv: float, k1: float, k2: float, phi: float, h1: float, h2: float, sigma: float, sigma_v: float
 ) -> tuple[float, float]:
-    """Smoothed (T_c, T_c2) (N m), 004 eq. 12 with xi of the velocity in the hysteresis terms."""
+    """Smoothed (T_c, T_f) (N m), 004 eq. 12 with xi of the velocity in the hysteresis terms."""
     x_m = xi(d - phi, sigma)  # 004 eq. 11b
     x_p = xi(d + phi, sigma)  # 004 eq. 11b
     x_v = xi(dv, sigma_v)  # 004 eq. 11b (sign of ddelta_1, eq. 11)
     tc1 = k2 * d + 0.5 * (k2 - k1) * ((d - phi) * x_m - (d + phi) * x_p)  # 004 eq. 12, stiffness terms
     tc2 = 0.5 * x_v * h2 + 0.25 * (h2 - h1) * (x_p * (1.0 - x_v) + x_m * (1.0 + x_v))  # 004 eq. 12, hysteresis
-    return tc1 + tc2, tc2  # 004 eq. 9
+    t_f = x_v * (0.5 * h2 + 0.25 * (h2 - h1) * (x_m - x_p))  # tc2 - tc2(ddelta = 0): friction part
+    return tc1 + tc2, t_f  # 004 eq. 9
