@@ -95,7 +95,7 @@ TEETH = {
 #: Clutch damper (004 eq. 9-12).  Table 5: no second stage up to the 220 % case (max 7.68 deg),
 #: second stage in the 1000 % case (max 10.17 deg, "transition") -> 7.68 < phi_11 < 10.17 deg.
 TRANSITION_ANGLE_DEG = 8.5
-STAGE2_STIFFNESS_FACTOR = 10.0          # k_c2 / k_c1 (main stage ~10x the idle stage)
+STAGE2_STIFFNESS_FACTOR = 4.0           # k_c2 / k_c1; 10x would tune the stage-2 clutch mode onto the 47.5 Hz firing frequency
 #: Hysteresis (full loop widths, N m) of stage 1 / stage 2.  Small against the first-stage
 #: spring torque amplitude k_c1 * 3.4 deg, so that the damper still moves (see the doc).
 HYSTERESIS1_NM = 2.0

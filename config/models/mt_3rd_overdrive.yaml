@@ -23,7 +23,7 @@ bodies:
   - {name: unloaded, inertia_kg_m2: 0.0002}  # I_UO overdrive gear, Table 4
 couplings:
   - {type: clutch_damper, name: clutch, body_a: flywheel, body_b: hub,   # 004 eq. 9-12
-     stage1_stiffness_nm_rad: 77.82, stage2_stiffness_nm_rad: 778.2,
+     stage1_stiffness_nm_rad: 77.82, stage2_stiffness_nm_rad: 311.3,
      transition_angle_rad: 0.148353,    # 8.5 deg
      hysteresis1_nm: 2.0, hysteresis2_nm: 4.0, sigma: 1.0e+06}
   - {type: shaft, name: input_shaft, body_a: hub, body_b: input,
