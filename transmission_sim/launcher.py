@@ -82,6 +82,10 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET" if discovery == "subnet" else "LOCALHOST"
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     env["PYTHONUNBUFFERED"] = "1"
+    # One BLAS thread per node: five processes share the cores, and idle OpenBLAS worker threads
+    # spin, which starves the lockstep chain (measured: housing_estimator at 50 % CPU without this).
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.setdefault(var, "1")
     return env
 
 

@@ -2,17 +2,22 @@
 
 Ports
     inputs   /engine/excitation (EngineExcitation, step k), /tcu/command (TcuCommand, step k),
-             /housing/acceleration (step k-1, flow control only, when ``housing`` is true)
+             /housing/acceleration (flow control only, when ``housing`` is true: the estimator
+             may lag at most ``housing_window`` steps behind)
     outputs  /clock (sim time at the start of step k), /driveline/state (DrivelineState, step k),
              /diagnostics (about 1 Hz of wall time)
 
-Order inside exchange step k (lockstep)::
+Order inside exchange step k (lockstep; /clock = t_0 is published before step 0)::
 
-    publish /clock = t_k
-    wait until excitation[k] and command[k] are held (and housing[k-1] when ``housing``),
-        at most ``run.lockstep_timeout_s``, else fail naming the silent topic(s)
+    wait until excitation[k] and command[k] are held (and housing[k - housing_window] when
+        ``housing``), at most ``run.lockstep_timeout_s``, else fail naming the silent topic(s)
+    publish /clock = t_{k+1}                             # the sources prepare step k+1 meanwhile
     out = simulator.step(excitation[k], command[k])      # N substeps of RK4
     publish /driveline/state for step k (stamp t_k)
+
+The inputs of step k are functions of (k, t_k) (scenario schedules, replayed bags), so announcing
+t_{k+1} before step k is integrated changes no number; it overlaps the sources' round trip with
+the integration. A closed-loop TCU answers /driveline/state k with its command for k+1.
 
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
 publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
@@ -46,6 +51,7 @@ class DrivelineIntegrator(Node):
         self.scenario = load_node_scenario(self)
         self.expect_housing = bool(self.declare_parameter("housing", True).value)
         self.expect_recorder = bool(self.declare_parameter("recorder", True).value)
+        self.housing_window = int(self.declare_parameter("housing_window", 50).value)
         self.startup_timeout_s = float(self.declare_parameter("startup_timeout_s", 60.0).value)
         self.summary_path = str(self.declare_parameter("summary", "").value)
         run = self.scenario.run
@@ -101,7 +107,7 @@ class DrivelineIntegrator(Node):
         """Spin until the inputs of ``step`` are held; raise LockstepTimeout naming silent topics."""
         def ready() -> bool:
             return (step in self.excitation and step in self.command
-                    and (not self.expect_housing or self.housing_done >= step - 1))
+                    and (not self.expect_housing or self.housing_done >= step - self.housing_window))
 
         t0 = time.monotonic()
         if not spin_until(executor, self.stop, ready, self.timeout_s, poll_s=0.01):
@@ -112,7 +118,7 @@ class DrivelineIntegrator(Node):
                 silent.append("/engine/excitation")
             if step not in self.command:
                 silent.append("/tcu/command")
-            if self.expect_housing and self.housing_done < step - 1:
+            if self.expect_housing and self.housing_done < step - self.housing_window:
                 silent.append("/housing/acceleration")
             raise LockstepTimeout(
                 f"lockstep step {step}: no message for step {step} on {', '.join(silent)} "
@@ -131,14 +137,16 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     t_start = time.monotonic()
     next_diag = t_start + 1.0
     done = 0
+    node.clock_pub.publish(Clock(clock=convert.stamp(0)))
     for k in range(node.n_steps):
         if stop.is_set:
             break
         t_ns = k * node.step_ns
-        node.clock_pub.publish(Clock(clock=convert.stamp(t_ns)))
         node.wait_for(executor, k)
         if stop.is_set:
             break
+        if k + 1 < node.n_steps:
+            node.clock_pub.publish(Clock(clock=convert.stamp(t_ns + node.step_ns)))
         ex = convert.engine_input(node.excitation.pop(k))
         cmd = convert.tcu_input(node.command.pop(k))
         out = node.sim.step(ex, cmd)
