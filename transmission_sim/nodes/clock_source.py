@@ -2,7 +2,8 @@
 
 Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
 scenario, wrapped in the same ports. A message is held back until the publisher has matched at
-least one reader, so that a step is never published into the void during discovery.
+``readers`` readers (parameter, default 2: the integrator and the recorder), so that no step is
+published before every reader is matched: DDS does not replay volatile samples to late joiners.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ class ClockDrivenSource(Node):
         self.stop = stop
         self.scenario = load_node_scenario(self)
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
+        self.readers = int(self.declare_parameter("readers", 2).value)
         self.pending: list[Any] = []
         self.make: Callable[[int, int], Any] | None = None
         self.pub = self.create_publisher(msg_type, topic, STEP_QOS)
@@ -42,7 +44,7 @@ class ClockDrivenSource(Node):
         self.flush()
 
     def flush(self) -> None:
-        if self.pending and self.pub.get_subscription_count() > 0:
+        if self.pending and self.pub.get_subscription_count() >= self.readers:
             for msg in self.pending:
                 self.pub.publish(msg)
             self.pending.clear()

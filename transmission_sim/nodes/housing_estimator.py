@@ -4,7 +4,8 @@ Ports: input /driveline/state (step k: ``mesh_force_n`` [sample][mesh]); output
 /housing/acceleration (step k, same stamp, [sample][channel]). The FRF set is the scenario's
 ``housing.frf`` file; the shipped one is synthetic (its name says so and travels in ``frf_set``).
 The convolution is streaming (``model.housing.HousingEstimator``): its history carries over from
-step to step, so the output equals the offline convolution of the whole run.
+step to step, so the output equals the offline convolution of the whole run. Messages are held
+back until ``readers`` readers are matched (parameter, default 2: the integrator and the recorder).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class HousingEstimatorNode(Node):
         self.frf = load_frf_set(scenario.housing.frf)
         self.sample_period_s = 1.0 / scenario.run.output_rate_hz
         self.estimator = HousingEstimator(self.frf, model.mesh_names, self.sample_period_s)
+        self.readers = int(self.declare_parameter("readers", 2).value)
         self.pending: list[Any] = []
         self.pub = self.create_publisher(HousingAcceleration, "/housing/acceleration", STEP_QOS)
         self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
@@ -42,7 +44,7 @@ class HousingEstimatorNode(Node):
         self.flush()
 
     def flush(self) -> None:
-        if self.pending and self.pub.get_subscription_count() > 0:
+        if self.pending and self.pub.get_subscription_count() >= self.readers:
             for out in self.pending:
                 self.pub.publish(out)
             self.pending.clear()
