@@ -7,17 +7,19 @@ Ports
     outputs  /clock (sim time at the start of step k), /driveline/state (DrivelineState, step k),
              /diagnostics (about 1 Hz of wall time)
 
-Order inside exchange step k (lockstep; /clock = t_0 is published before step 0)::
+Order inside exchange step k (lockstep)::
 
     wait until excitation[k] and command[k] are held (and housing[k - housing_window] when
         ``housing``), at most ``run.lockstep_timeout_s``, else fail naming the silent topic(s)
-    publish /clock = t_{k+1}                             # the sources prepare step k+1 meanwhile
+    keep /clock announced up to step k + lookahead (refilled in bursts of lookahead/2)
     out = simulator.step(excitation[k], command[k])      # N substeps of RK4
     publish /driveline/state for step k (stamp t_k)
 
 The inputs of step k are functions of (k, t_k) (scenario schedules, replayed bags), so announcing
-t_{k+1} before step k is integrated changes no number; it overlaps the sources' round trip with
-the integration. A closed-loop TCU answers /driveline/state k with its command for k+1.
+later steps on /clock before step k is integrated changes no number: it lets the sources answer
+in bursts, which saves a process wake-up per message on a small machine. ``lookahead`` = 1 is
+the strict one-step-at-a-time exchange; a closed-loop TCU that answers /driveline/state k with
+its command for k+1 works with any lookahead, since step k+1 still waits for that command.
 
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
 publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
@@ -52,6 +54,7 @@ class DrivelineIntegrator(Node):
         self.expect_housing = bool(self.declare_parameter("housing", True).value)
         self.expect_recorder = bool(self.declare_parameter("recorder", True).value)
         self.housing_window = int(self.declare_parameter("housing_window", 50).value)
+        self.lookahead = max(1, int(self.declare_parameter("lookahead", 16).value))
         self.startup_timeout_s = float(self.declare_parameter("startup_timeout_s", 60.0).value)
         self.summary_path = str(self.declare_parameter("summary", "").value)
         run = self.scenario.run
@@ -137,7 +140,15 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     t_start = time.monotonic()
     next_diag = t_start + 1.0
     done = 0
-    node.clock_pub.publish(Clock(clock=convert.stamp(0)))
+    announced = 0  # /clock has been published for every step < announced
+
+    def announce(upto: int) -> None:
+        nonlocal announced
+        while announced < min(upto, node.n_steps):
+            node.clock_pub.publish(Clock(clock=convert.stamp(announced * node.step_ns)))
+            announced += 1
+
+    announce(node.lookahead)
     for k in range(node.n_steps):
         if stop.is_set:
             break
@@ -145,8 +156,8 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         node.wait_for(executor, k)
         if stop.is_set:
             break
-        if k + 1 < node.n_steps:
-            node.clock_pub.publish(Clock(clock=convert.stamp(t_ns + node.step_ns)))
+        if announced - (k + 1) < (node.lookahead + 1) // 2:
+            announce(k + 1 + node.lookahead)
         ex = convert.engine_input(node.excitation.pop(k))
         cmd = convert.tcu_input(node.command.pop(k))
         out = node.sim.step(ex, cmd)

@@ -19,7 +19,7 @@ from transmission_sim.model import compile_model
 from transmission_sim.model.housing import HousingEstimator, load_frf_set
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
-from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, run_node
+from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, run_node, spin_batched
 from transmission_sim_msgs.msg import DrivelineState, HousingAcceleration
 
 
@@ -33,15 +33,16 @@ class HousingEstimatorNode(Node):
         self.estimator = HousingEstimator(self.frf, model.mesh_names, self.sample_period_s)
         self.readers = int(self.declare_parameter("readers", 2).value)
         self.pending: list[Any] = []
+        self.received = 0
         self.pub = self.create_publisher(HousingAcceleration, "/housing/acceleration", STEP_QOS)
         self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
 
     def _on_state(self, msg: Any) -> None:
+        self.received += 1
         acc = self.estimator.process(convert.mesh_forces(msg))
         self.pending.append(convert.housing_acceleration_msg(
             HousingAcceleration, int(msg.step), convert.stamp_ns(msg.header.stamp), self.sample_period_s,
             tuple(self.estimator.output_names), acc, self.frf.name))
-        self.flush()
 
     def flush(self) -> None:
         if self.pending and self.pub.get_subscription_count() >= self.readers:
@@ -51,9 +52,7 @@ class HousingEstimatorNode(Node):
 
 
 def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
-    while not stop.is_set:
-        executor.spin_once(timeout_sec=0.05)
-        node.flush()
+    spin_batched(executor, stop, lambda: node.received, after=node.flush)
 
 
 def main(args: list[str] | None = None) -> None:

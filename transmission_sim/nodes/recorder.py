@@ -24,7 +24,7 @@ from rosgraph_msgs.msg import Clock
 
 from transmission_sim.bag import TOPICS, BagWriter
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
-from transmission_sim.nodes.runtime import StopFlag, run_node
+from transmission_sim.nodes.runtime import StopFlag, run_node, spin_batched
 from transmission_sim_msgs.msg import (BearingForces, DrivelineState, EngineExcitation,
                                        HousingAcceleration, TcuCommand)
 from diagnostic_msgs.msg import DiagnosticArray
@@ -75,6 +75,7 @@ class Recorder(Node):
         for key, value in custom.items():
             self.writer.set_custom_data(str(key), str(value))
         self.last_step = {t: -1 for t in self.complete_topics}
+        self.received = 0
         self.subs = []
         for topic, cls in CLASSES.items():
             self.writer.add_topic(topic, TOPICS[topic])
@@ -85,6 +86,7 @@ class Recorder(Node):
         track = topic in self.last_step
 
         def on_message(data: bytes) -> None:
+            self.received += 1
             if self.writer.finalized:
                 return
             self.writer.write(topic, cdr_stamp_ns(data), data)
@@ -98,8 +100,7 @@ class Recorder(Node):
 
 def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
     try:
-        while not stop.is_set and not node.complete():
-            executor.spin_once(timeout_sec=0.05)
+        spin_batched(executor, stop, lambda: node.received, done=node.complete)
         # drain what is already queued (e.g. diagnostics) before closing
         for _ in range(5):
             executor.spin_once(timeout_sec=0.01)

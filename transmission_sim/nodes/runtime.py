@@ -85,6 +85,26 @@ def spin_until(executor: Any, stop: StopFlag, done: Callable[[], bool], timeout_
     return True
 
 
+def spin_batched(executor: Any, stop: StopFlag, counter: Callable[[], int], pause_s: float = 0.002,
+                 done: Callable[[], bool] = lambda: False, after: Callable[[], None] = lambda: None) -> None:
+    """Spin in batches until stopped or ``done()``: wait for one event, pause ``pause_s`` so that
+    more messages queue up in DDS, then handle all queued ones (``counter()`` counts handled
+    messages) and call ``after()``. One wake-up per batch instead of one per message: the nodes
+    share two cores, and each process wake-up costs more than handling a message.
+    """
+    import time
+
+    while not stop.is_set and not done():
+        executor.spin_once(timeout_sec=0.05)
+        time.sleep(pause_s)
+        while True:
+            before = counter()
+            executor.spin_once(timeout_sec=0.0)
+            if counter() == before:
+                break
+        after()
+
+
 def run_node(make_node: Callable[[StopFlag], Node], loop: Callable[[Node, Any, StopFlag], None],
              name: str, args: list[str] | None = None) -> int:
     """Start rclpy, build the node, run ``loop(node, executor, stop)``, clean up; return exit code."""
