@@ -21,9 +21,9 @@ R_B = (0.05, 0.04)
 
 
 def sample_times() -> np.ndarray:
-    # End-aligned: step k holds t = (k*N + i + 1) * dt, i = 0..N-1.
+    # Start-aligned: step k (stamp k*STEP_S) holds t = (k*N + i) * dt, i = 0..N-1.
     dt = STEP_S / N_PER_STEP
-    return (np.arange(N_STEPS * N_PER_STEP) + 1) * dt
+    return np.arange(N_STEPS * N_PER_STEP) * dt
 
 
 @pytest.fixture
@@ -70,10 +70,10 @@ def test_series_round_trip(run_bag: Path) -> None:
 
 
 def test_skip_drops_transient(run_bag: Path) -> None:
-    # Samples at (n + 1) * 50 us: t >= 50.1 ms keeps n = 1001 .. 1999; steps end at (k + 1) ms.
+    # Samples at n * 50 us: t >= 50.1 ms keeps n = 1002 .. 1999; steps end at (k + 1) ms.
     s = read_mesh_series(run_bag, skip_s=0.0501)
     t = s.mesh("headset").time_s
-    assert t[0] == pytest.approx(0.0501) and t.size == 999
+    assert t[0] == pytest.approx(0.0501) and t.size == 998
     assert s.step_time_s[0] == pytest.approx(0.051) and s.step_time_s.size == 50
     with pytest.raises(AnalysisError, match="nothing left"):
         read_mesh_series(run_bag, skip_s=1.0)
@@ -162,7 +162,7 @@ def test_skip_none_uses_custom_data(tmp_path: Path) -> None:
     path = _one_step_bag(tmp_path / "run", {"indices.skip_s": "0.0025"})
     s = read_mesh_series(path, skip_s=None)
     assert s.skip_s == 0.0025
-    np.testing.assert_allclose(s.mesh("m").time_s, [3e-3, 4e-3])
+    np.testing.assert_allclose(s.mesh("m").time_s, [3e-3])  # samples at the step starts 0..3 ms
     assert indices_from_bag(path).skip_s == 0.0025  # default None -> stored value
     assert indices_from_bag(path, skip_s=0.0).skip_s == 0.0
 

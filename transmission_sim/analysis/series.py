@@ -8,9 +8,10 @@ Two rates:
   the relative displacement delta (m), velocity (m/s), acceleration (m/s^2) along the line of
   action and the mesh force F (N).
 
-Sample times: the samples of step k are taken to be end-aligned with the step,
-``t_i = time_s - (samples_per_step - 1 - i) * sample_period_s`` for i = 0 .. samples_per_step-1,
-so the last sample is the end-of-step state. Only the spacing matters for the indices.
+Sample times: sample i of step k is the state at ``t_i = stamp + i * sample_period_s`` for
+i = 0 .. samples_per_step-1, where ``stamp`` (header) is the start of the step: the Simulator
+writes a sample at the start of every (substeps / samples)-th substep, so sample 0 is the
+start-of-step state (see ``model.simulator``).
 
 ``skip_s`` drops the start-up transient: only samples (and steps) with
 ``t >= t_first + skip_s`` are kept, where ``t_first`` is the start stamp of the first
@@ -178,7 +179,8 @@ def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> Drivel
             losses.append(msg.coupling_loss_power_w)
         if n_s == 0 or n_mesh == 0:
             continue
-        t = msg.time_s - (n_s - 1 - np.arange(n_s)) * msg.sample_period_s
+        stamp_s = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        t = stamp_s + np.arange(n_s) * msg.sample_period_s
         keep = t >= t_skip
         if not keep.any():
             continue
