@@ -14,6 +14,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from std_msgs.msg import Header
 
+from transmission_sim.bag.tcu_replay import tcu_input_from_msg
 from transmission_sim.model import CompiledModel, EngineInput, StepOutput, TcuInput
 
 NS_PER_S = 1_000_000_000
@@ -72,16 +73,7 @@ def tcu_command_msg(cls: type, step: int, time_ns: int, cmd: TcuInput) -> Any:
     return msg
 
 
-def tcu_input(msg: Any) -> TcuInput:
-    return TcuInput(
-        engine_torque_request_nm=float(msg.engine_torque_request_nm),
-        throttle=float(msg.throttle),
-        brake_pressure_pa=float(msg.brake_pressure_pa),
-        clutch_names=tuple(msg.clutch_names),
-        clutch_capacity_nm=np.asarray(msg.clutch_capacity_nm, dtype=np.float64),
-        sleeve_names=tuple(msg.sleeve_names),
-        sleeve_position_m=np.asarray(msg.sleeve_position_m, dtype=np.float64),
-    )
+tcu_input = tcu_input_from_msg  # TcuCommand (rclpy or rosbags object) -> TcuInput
 
 
 def driveline_state_msg(cls: type, time_ns: int, cm: CompiledModel, out: StepOutput) -> Any:
