@@ -115,6 +115,14 @@ def peak_rss_mb(pid: int) -> float | None:
     return None
 
 
+def lockstep_started(integrator_log: Path) -> bool:
+    """True once the integrator has logged the start of the lockstep loop."""
+    try:
+        return "lockstep start" in integrator_log.read_text(errors="replace")
+    except OSError:
+        return False
+
+
 def _tail(path: Path, lines: int = 6) -> str:
     try:
         text = path.read_text(errors="replace").strip().splitlines()
@@ -128,7 +136,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
               kill_after_s: dict[str, float] | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
-    ``kill_after_s`` (tests only) sends SIGKILL to the named node after that many seconds.
+    ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
+    lockstep started (the integrator's "lockstep start" log line), to test a node dying mid-run.
     """
     out = Path(out).absolute()
     logs = out.with_name(out.name + ".logs")
@@ -165,6 +174,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
             if name == "recorder":
                 _wait_for(lambda: out.exists() or procs["recorder"].poll() is not None, 30.0)
         killed = dict(kill_after_s or {})
+        started_at = None
         finished_at = None
         while True:
             time.sleep(0.05)
@@ -173,8 +183,10 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                 rss = peak_rss_mb(p.pid) if p.poll() is None else None
                 if rss is not None:
                     peaks[name] = max(peaks.get(name, 0.0), rss)
+            if killed and started_at is None and lockstep_started(logs / f"{INTEGRATOR}.log"):
+                started_at = now
             for name, after in list(killed.items()):
-                if now - t_start >= after and procs[name].poll() is None:
+                if started_at is not None and now - started_at >= after and procs[name].poll() is None:
                     procs[name].kill()
                     del killed[name]
             if interrupted["signal"]:

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from transmission_sim.bag import BagReader
-from transmission_sim.launcher import RunError, run_nodes
+from transmission_sim.launcher import RunError, lockstep_started, run_nodes
 from transmission_sim.model import load_scenario
 from transmission_sim.simulate import simulate
 
@@ -83,8 +83,8 @@ def test_dead_node_is_named_and_bag_is_finalized(tmp_path):
     scenario = load_scenario(SCENARIO, overrides=overrides)
     t0 = time.monotonic()
     with pytest.raises(RunError, match="engine_excitation"):
-        run_nodes(SCENARIO, scenario, overrides, tmp_path / "bag", kill_after_s={"engine_excitation": 6.0})
-    assert time.monotonic() - t0 < 6.0 + scenario.run.lockstep_timeout_s + 30.0
+        run_nodes(SCENARIO, scenario, overrides, tmp_path / "bag", kill_after_s={"engine_excitation": 2.0})
+    assert time.monotonic() - t0 < 120.0 + 2.0 + scenario.run.lockstep_timeout_s  # start-up <= 120 s
     assert (tmp_path / "bag" / "metadata.yaml").exists()
     with BagReader(tmp_path / "bag") as reader:
         assert reader.count("/driveline/state") > 0
@@ -95,10 +95,12 @@ def test_sigint_to_run_finalizes_the_bag(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO),
                              "--out", str(tmp_path / "bag"), "--duration", "600"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (tmp_path / "bag").exists():
+    log = tmp_path / "bag.logs" / "driveline_integrator.log"
+    deadline = time.monotonic() + 120  # a cold numba cache makes the first start-up slow
+    while time.monotonic() < deadline and not lockstep_started(log):
         time.sleep(0.2)
-    time.sleep(6.0)  # let it record some steps
+    assert lockstep_started(log), "the run did not start stepping"
+    time.sleep(2.0)  # let it record some steps
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err.decode()
