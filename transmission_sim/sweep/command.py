@@ -1,0 +1,110 @@
+"""The ``transmission-sim sweep`` subcommand: arguments and what it runs (``cli.py`` stays thin).
+
+::
+
+    transmission-sim sweep SCENARIO --set PATH=VALUES [--link PATH=VALUES] ... [--grid | --samples N]
+                           --out DIR [--workers N] [--scheduler tcp://HOST:PORT] [--duration S]
+                           [--seed N] [--retry-failed]
+    transmission-sim sweep --study config/studies/FILE.yaml --out DIR [same options]
+
+An existing ``--out`` of the same scenario is resumed: finished points are not recomputed.
+Errors are raised as :class:`~transmission_sim.sweep.errors.SweepError` (a ``ValueError``: exit 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from transmission_sim.sweep.errors import SweepError
+from transmission_sim.sweep.plan import SweepPlan, axes_from_cli, load_study, scenario_seed
+
+__all__ = ["add_arguments", "plan_from_args", "run"]
+
+
+class _Ordered(argparse.Action):
+    """Append ``(flag kind, text)`` to one list so --set / --link keep their command-line order."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        items = list(getattr(namespace, self.dest, None) or [])
+        items.append((self.const, values))
+        setattr(namespace, self.dest, items)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the sweep arguments to a (sub)parser."""
+    p.add_argument("scenario", nargs="?", help="scenario YAML (or give --study)")
+    p.add_argument("--study", help="study file (config/studies/*.yaml): scenario, parameters, mode, duration")
+    p.add_argument("--set", dest="params", action=_Ordered, const="set", metavar="PATH=VALUES",
+                   help="swept parameter: a,b,c | start:stop:num | log:start:stop:num "
+                        "(e.g. model.couplings.drag_unloaded.coefficient_nms_rad=log:1e-3:1e-1:5)")
+    p.add_argument("--link", dest="params", action=_Ordered, const="link", metavar="PATH=VALUES",
+                   help="a parameter moving with the --set before it, value by value")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--grid", action="store_true", help="full factorial (default)")
+    mode.add_argument("--samples", type=int, metavar="N", help="N Latin-hypercube points over the ranges")
+    p.add_argument("--seed", type=int, help="Latin-hypercube seed (default: the scenario's run.seed)")
+    p.add_argument("--out", required=True, help="sweep directory (created, or resumed)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all cores; 0: in-process)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask scheduler instead")
+    p.add_argument("--duration", type=float, help="override run.duration_s of every point (s)")
+    p.add_argument("--retry-failed", action="store_true", help="rerun points whose stored result failed")
+
+
+def plan_from_args(args: argparse.Namespace) -> SweepPlan:
+    """Build the plan from the parsed arguments.
+
+    Raises:
+        SweepError: Naming the argument.
+    """
+    params = args.params or []
+    if args.study:
+        if args.scenario:
+            raise SweepError("give either SCENARIO or --study, not both")
+        plan = load_study(args.study)
+        extra = axes_from_cli(params)
+        fixed = dict(plan.fixed)
+        axes = list(plan.axes)
+        for a in extra:  # a single-valued --set is a fixed override on top of the study
+            if len(a.spec.values) == 1 and not a.linked:
+                fixed[a.path] = a.spec.values[0]
+                axes = [b for b in axes if b.path != a.path]
+            else:
+                axes.append(a)
+        mode, samples, seed = plan.mode, plan.samples, plan.seed
+        scenario, name = plan.scenario, plan.name
+    else:
+        if not args.scenario:
+            raise SweepError("give a SCENARIO (or --study FILE)")
+        scenario, name = Path(args.scenario), ""
+        axes = list(axes_from_cli(params))
+        fixed = {}
+        mode, samples, seed = "grid", 0, None
+    if args.duration is not None:
+        fixed["run.duration_s"] = float(args.duration)
+    if args.samples is not None:
+        mode, samples = "samples", int(args.samples)
+    elif args.grid:
+        mode = "grid"
+    if args.seed is not None:
+        seed = int(args.seed)
+    if not Path(scenario).is_file():
+        raise SweepError(f"{scenario}: scenario file does not exist")
+    if seed is None:
+        seed = scenario_seed(Path(scenario), fixed) if mode == "samples" else 0
+    return SweepPlan(scenario=Path(scenario), axes=tuple(axes), mode=mode, samples=samples,  # type: ignore[arg-type]
+                     seed=seed, fixed=fixed, name=name)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep; 0 when every point ran (failed points included), 130 when interrupted."""
+    from transmission_sim.sweep.runner import run_sweep
+
+    plan = plan_from_args(args)
+    outcome = run_sweep(plan, Path(args.out), workers=args.workers, scheduler=args.scheduler,
+                        progress=sys.stderr, retry_failed=args.retry_failed)
+    print(outcome.to_text())
+    return 0

@@ -1,0 +1,188 @@
+"""Sweep plots: one PNG per metric (overall rattle index, rattle index per mesh, power loss).
+
+- one varied parameter, grid: bars at the parameter values (failed points marked);
+- two varied parameters, grid: a colour map (``pcolormesh``, nearest shading) over the two
+  parameters with contour lines on top (3 x 3 points or more), log axes for ``log:`` ranges and a
+  log colour scale when the metric spans more than two decades;
+- samples mode: the points as a line over one parameter, or as coloured markers over two;
+- more than two varied parameters: no plot (the tables hold the results).
+
+Axes with a single value are fixed and do not count. Figures have the report size
+(:data:`transmission_sim.report.figures.FIGURE_PIXELS`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import numpy as np  # noqa: E402
+
+from transmission_sim.report.figures import DPI, new_figure  # noqa: E402
+from transmission_sim.sweep.plan import Axis, SweepPlan  # noqa: E402
+
+__all__ = ["METRIC_LABELS", "plot_metrics", "plotted_metrics"]
+
+METRIC_LABELS = {
+    "overall_rattle_index_sqrt_w": ("overall rattle index RI_overall", "W^0.5"),
+    "total_power_loss_w": ("total power loss", "W"),
+    "rattle_index_w": ("rattle index RI", "W"),
+}
+
+
+def plotted_metrics(rows: Sequence[dict[str, Any]]) -> list[tuple[str, str, str]]:
+    """(metric key, title, unit) of the plotted metrics present in ``rows``."""
+    keys: list[str] = []
+    for r in rows:
+        for k in r["metrics"]:
+            if k not in keys:
+                keys.append(k)
+    out = [("overall_rattle_index_sqrt_w", *METRIC_LABELS["overall_rattle_index_sqrt_w"])]
+    for k in keys:
+        if k.endswith(".rattle_index_w"):
+            mesh = k[: -len(".rattle_index_w")]
+            out.append((k, f"rattle index RI, {mesh}", "W"))
+    out.append(("total_power_loss_w", *METRIC_LABELS["total_power_loss_w"]))
+    return [m for m in out if m[0] in keys]
+
+
+def _value(row: dict[str, Any], key: str) -> float:
+    v = row["metrics"].get(key) if row["status"] == "ok" else None
+    return float(v) if isinstance(v, int | float) else math.nan
+
+
+def _axis_label(axis: Axis) -> str:
+    label = axis.path
+    if axis.linked:
+        label += "  (with " + ", ".join(p for p, _ in axis.linked) + ")"
+    return label
+
+
+def _fmt(v: Any) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def _file(key: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in key) + ".png"
+
+
+def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], key: str,
+          title: str, unit: str) -> Any:
+    fig, ax = new_figure()
+    labels = [_fmt(v) for v in axis.spec.values]
+    values = np.full(len(labels), math.nan)
+    for r in rows:
+        values[r["coords"][j]] = _value(r, key)
+    x = np.arange(len(labels))
+    ax.bar(x, np.nan_to_num(values, nan=0.0), color="tab:blue")
+    for xi, v in zip(x, values, strict=True):
+        ax.annotate("failed / pending" if not math.isfinite(v) else f"{v:.3g}", xy=(xi, 0 if not math.isfinite(v) else v),
+                    ha="center", va="bottom", fontsize=8, color="tab:red" if not math.isfinite(v) else "k")
+    ax.set_xticks(x, labels, rotation=30 if len(labels) > 8 else 0, fontsize=8)
+    ax.set_xlabel(_axis_label(axis))
+    ax.set_ylabel(f"{title} ({unit})")
+    ax.set_title(f"{title} over {axis.path}")
+    ax.grid(True, axis="y", alpha=0.3)
+    return fig
+
+
+def _coords(axis: Axis) -> tuple[np.ndarray, list[str] | None]:
+    if axis.spec.numeric:
+        return np.asarray(axis.spec.values, dtype=float), None
+    return np.arange(len(axis.spec.values), dtype=float), [str(v) for v in axis.spec.values]
+
+
+def _norm(z: np.ndarray) -> Any:
+    from matplotlib.colors import LogNorm
+
+    finite = z[np.isfinite(z)]
+    if finite.size and finite.min() > 0 and finite.max() / finite.min() > 100.0:
+        return LogNorm(vmin=finite.min(), vmax=finite.max())
+    return None
+
+
+def _map(plan: SweepPlan, axes: tuple[tuple[int, Axis], tuple[int, Axis]], rows: Sequence[dict[str, Any]],
+         key: str, title: str, unit: str) -> Any:
+    (jx, ax_x), (jy, ax_y) = axes
+    fig, ax = new_figure()
+    x, x_labels = _coords(ax_x)
+    y, y_labels = _coords(ax_y)
+    z = np.full((y.size, x.size), math.nan)
+    for r in rows:
+        z[r["coords"][jy], r["coords"][jx]] = _value(r, key)
+    norm = _norm(z)
+    mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading="nearest", cmap="viridis", norm=norm)
+    fig.colorbar(mesh, ax=ax, label=f"{title} ({unit})")
+    if x.size >= 3 and y.size >= 3 and np.isfinite(z).all() and np.ptp(z) > 0:
+        levels = np.geomspace(z.min(), z.max(), 8) if norm is not None else 8
+        cs = ax.contour(x, y, z, levels=levels, colors="k", linewidths=0.6)
+        ax.clabel(cs, fontsize=7, fmt="%.3g")
+    for axis, labels, setter, ticks, scale in ((ax_x, x_labels, ax.set_xticks, x, ax.set_xscale),
+                                                (ax_y, y_labels, ax.set_yticks, y, ax.set_yscale)):
+        if labels is not None:
+            setter(ticks, labels)
+        elif axis.spec.kind == "log":
+            scale("log")
+    ax.set_xlabel(_axis_label(ax_x))
+    ax.set_ylabel(_axis_label(ax_y))
+    failed = int(np.count_nonzero(~np.isfinite(z)))
+    ax.set_title(f"{title}" + (f"  ({failed} failed / pending points blank)" if failed else ""))
+    return fig
+
+
+def _samples(plan: SweepPlan, axes: Sequence[Axis], rows: Sequence[dict[str, Any]], key: str,
+             title: str, unit: str) -> Any:
+    fig, ax = new_figure()
+    vals = np.array([_value(r, key) for r in rows])
+    xs = np.array([float(r["overrides"][axes[0].path]) for r in rows])
+    if len(axes) == 1:
+        order = np.argsort(xs)
+        ax.plot(xs[order], vals[order], "o-", ms=4)
+        ax.set_ylabel(f"{title} ({unit})")
+    else:
+        ys = np.array([float(r["overrides"][axes[1].path]) for r in rows])
+        sc = ax.scatter(xs, ys, c=np.ma.masked_invalid(vals), cmap="viridis", norm=_norm(vals), s=40)
+        fig.colorbar(sc, ax=ax, label=f"{title} ({unit})")
+        ax.set_ylabel(_axis_label(axes[1]))
+        if axes[1].spec.kind == "log":
+            ax.set_yscale("log")
+    if axes[0].spec.kind == "log":
+        ax.set_xscale("log")
+    ax.set_xlabel(_axis_label(axes[0]))
+    ax.set_title(f"{title} (Latin hypercube, {len(rows)} points)")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def plot_metrics(plan: SweepPlan, rows: Sequence[dict[str, Any]], out_dir: Path) -> tuple[list[Path], str]:
+    """Draw the plots of a sweep into ``out_dir``; return the files and a note ("" if none).
+
+    ``rows`` are the results rows with ``coords`` (see :func:`transmission_sim.sweep.runner`).
+    """
+    varied = [(j, a) for j, a in enumerate(plan.axes) if len(a.spec.values) > 1 or plan.mode == "samples"]
+    if plan.mode == "samples":
+        varied = [(j, a) for j, a in varied if a.spec.kind != "list" or len(a.spec.values) > 1]
+    if not varied:
+        return [], "no varied parameter: nothing to plot"
+    if len(varied) > 2:
+        return [], f"{len(varied)} varied parameters: no plots (see results.csv)"
+    if plan.mode == "samples" and not all(a.spec.numeric for _, a in varied):
+        return [], "samples over non-numeric values: no plots"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = []
+    for key, title, unit in plotted_metrics(rows):
+        if plan.mode == "samples":
+            fig = _samples(plan, [a for _, a in varied], rows, key, title, unit)
+        elif len(varied) == 1:
+            fig = _bars(plan, varied[0][1], varied[0][0], rows, key, title, unit)
+        else:
+            fig = _map(plan, (varied[0], varied[1]), rows, key, title, unit)
+        path = out_dir / _file(key)
+        fig.savefig(path, dpi=DPI, format="png")
+        files.append(path)
+    return files, ""

@@ -1,0 +1,96 @@
+"""The work of one sweep point, run in a worker process (process pool or Dask worker).
+
+:func:`run_point` = ``load_scenario(scenario, overrides)`` -> ``simulate(scenario, bag_dir)`` ->
+``indices_from_bag(bag_dir)`` (skip = the point's ``indices.skip_s``) -> :func:`metrics_of`.
+It never raises for a bad point: it returns ``{"status": "failed", "error": "<Type>: <message>"}``
+and the sweep goes on. A run cut short by Ctrl-C inside the worker returns
+``{"status": "interrupted"}``, which the sweep does not record (the point stays pending).
+
+Imports of numpy / numba happen inside the function, after :func:`init_worker` has set one BLAS
+thread per process and made the worker ignore SIGINT (the parent alone handles Ctrl-C and stops
+the pool; otherwise a Ctrl-C in the terminal would also hit idle workers and break the pool).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import signal
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["METRIC_FIELDS", "init_worker", "metrics_of", "run_point"]
+
+METRIC_FIELDS = ("rattle_index_w", "impact_count", "impact_condition", "rel_acceleration_ptp_m_s2",
+                 "power_loss_w")
+"""Per-mesh fields of MeshIndices kept as sweep metrics, as ``<mesh>.<field>``."""
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+def init_worker() -> None:
+    """Process-pool initializer: ignore SIGINT, one BLAS / numba thread per worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for var in _THREAD_VARS:
+        os.environ.setdefault(var, "1")
+    os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def _finite(x: Any) -> Any:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def metrics_of(table: Any) -> dict[str, Any]:
+    """Sweep metrics of an :class:`~transmission_sim.analysis.IndexTable` (NaN -> None).
+
+    Keys: ``overall_rattle_index_sqrt_w``, ``total_power_loss_w``, then per mesh (model order)
+    ``<mesh>.<field>`` for each of :data:`METRIC_FIELDS`.
+    """
+    out: dict[str, Any] = {
+        "overall_rattle_index_sqrt_w": _finite(float(table.overall_rattle_index)),
+        "total_power_loss_w": _finite(float(table.total_power_loss_w)),
+    }
+    for m in table.meshes:
+        for f in METRIC_FIELDS:
+            out[f"{m.name}.{f}"] = _finite(getattr(m, f))
+    return out
+
+
+def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str) -> dict[str, Any]:
+    """Simulate one point into ``bag_dir`` and return its metrics (module docstring).
+
+    Args:
+        scenario_path: Scenario YAML (absolute, so the worker's cwd does not matter).
+        overrides: The point's dotted-path overrides.
+        bag_dir: Bag directory of the point; a leftover of an interrupted run is removed first.
+
+    Returns:
+        ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "worker": "host:pid"}`` or
+        ``{"status": "failed", "error": ..., ...}`` or ``{"status": "interrupted", ...}``.
+    """
+    import socket
+
+    t0 = time.monotonic()
+    info = {"worker": f"{socket.gethostname()}:{os.getpid()}"}
+    try:
+        from transmission_sim.analysis import indices_from_bag
+        from transmission_sim.model import load_scenario
+        from transmission_sim.simulate import simulate
+
+        bag = Path(bag_dir)
+        if bag.exists():
+            shutil.rmtree(bag)
+        bag.parent.mkdir(parents=True, exist_ok=True)
+        scenario = load_scenario(scenario_path, overrides=overrides)
+        summary = simulate(scenario, bag, overrides=overrides)
+        if summary.interrupted:
+            return {"status": "interrupted", "wall_time_s": time.monotonic() - t0, **info}
+        table = indices_from_bag(bag)
+        return {"status": "ok", "metrics": metrics_of(table), "wall_time_s": time.monotonic() - t0, **info}
+    except Exception as err:  # a bad point is a result, not a crash of the sweep
+        return {"status": "failed", "error": f"{type(err).__name__}: {err}",
+                "wall_time_s": time.monotonic() - t0, **info}
