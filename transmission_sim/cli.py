@@ -114,6 +114,18 @@ def cmd_indices(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_inspect(args: argparse.Namespace) -> int:
+    from transmission_sim.inspect.commands import run
+
+    return run(args.command, args)
+
+
+def cmd_tcu_import(args: argparse.Namespace) -> int:
+    from transmission_sim.bag.tcu_import import run
+
+    return run(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="transmission-sim", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"transmission-sim {__version__}")
@@ -148,6 +160,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check a scenario, its model and its FRF set")
     scenario_args(p, out=False)
     p.set_defaults(func=cmd_validate)
+    from transmission_sim.bag.tcu_import import add_arguments as add_tcu_import_arguments
+    from transmission_sim.inspect.commands import COMMANDS as INSPECT_COMMANDS
+    from transmission_sim.inspect.commands import add_arguments as add_inspect_arguments
+
+    for name, help_text in INSPECT_COMMANDS.items():  # topics, echo, hz, diag, foxglove
+        p = sub.add_parser(name, help=help_text)
+        add_inspect_arguments(name, p)
+        p.set_defaults(func=cmd_inspect)
+    p = sub.add_parser("tcu-import", help="CSV of recorded TCU variables -> /tcu/command bag (tcu: {kind: bag})")
+    add_tcu_import_arguments(p)
+    p.set_defaults(func=cmd_tcu_import)
     return parser
 
 
