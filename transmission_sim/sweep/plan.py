@@ -14,7 +14,8 @@ re-balances a drag: seed 004's T_D4 variants do this).
 
 A **point** = the fixed overrides (``--duration``, study ``set``) + one value per axis and linked
 path. Its id is the first 16 hex digits of the sha1 of the point's overrides as JSON with sorted
-keys and no spaces, so the same configuration has the same id in every run, resumed or on Dask.
+keys and no spaces (integers as floats), so the same configuration has the same id in every
+run, resumed or on Dask.
 
 Study file (YAML; ``scenario`` relative to the study file)::
 
@@ -95,9 +96,19 @@ class Point:
     coords: tuple[int, ...]
 
 
+def _id_value(v: Any) -> Any:
+    if isinstance(v, int) and not isinstance(v, bool):
+        return float(v)  # 1 and 1.0 are the same configuration
+    return v
+
+
 def point_id(overrides: Mapping[str, Any]) -> str:
-    """sha1 of ``json.dumps(overrides, sort_keys=True, separators=(",", ":"))``, 16 hex digits."""
-    text = json.dumps(dict(overrides), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    """sha1 of ``json.dumps(overrides, sort_keys=True, separators=(",", ":"))``, 16 hex digits.
+
+    Integers are hashed as floats (``1`` and ``1.0`` are the same configuration).
+    """
+    norm = {k: _id_value(v) for k, v in overrides.items()}
+    text = json.dumps(norm, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
