@@ -79,6 +79,8 @@ def add_arguments(name: str, p: argparse.ArgumentParser) -> None:
         p.add_argument("--duration", type=float, default=None, metavar="S",
                        help="measure for S seconds, print the result and exit (default: until Ctrl-C)")
         p.add_argument("--json", action="store_true", help="print the final statistics as JSON")
+        p.add_argument("--timeout", type=float, default=10.0, metavar="S",
+                       help="give up (exit 1) when no first message arrives within this long (default 10 s)")
     elif name == "diag":
         p.add_argument("--once", action="store_true", help="print one DiagnosticArray and exit")
         p.add_argument("--timeout", type=float, default=10.0, metavar="S",
@@ -137,7 +139,15 @@ def topics(args: argparse.Namespace) -> int:
                 def on_raw(data: bytes, meter: RateMeter = meter) -> None:
                     meter.add(_now_ns())
                 subs.append(g.node.create_subscription(cls, name, on_raw, qos, raw=True))
-            g.spin_for(args.duration + 0.3)  # + matching time; rates come from the arrival spread
+            # Measure for --duration from the first arrival (matching a new reader can take a
+            # moment on a loaded machine), at most 3 s longer; rates come from the arrival spread.
+            first: list[float] = []
+
+            def measured() -> bool:
+                if not first and any(m.count for m in meters.values()):
+                    first.append(time.monotonic())
+                return bool(first) and time.monotonic() - first[0] >= args.duration
+            g.spin_until(measured, args.duration + 3.0)
         rows = []
         for name in names:
             pubs, subs_n = g.endpoint_counts(name)
@@ -239,6 +249,9 @@ def hz(args: argparse.Namespace) -> int:
             meter.add(_now_ns(), cdr_stamp_ns(data) if stamped else None)
 
         g.node.create_subscription(cls, topic, on_raw, inspector_qos(depth=10_000, reliable=args.reliable), raw=True)
+        # --duration counts from the first message: matching a new reader can take a moment
+        if not g.spin_until(lambda: meter.count > 0, args.timeout, poll_s=0.05):
+            raise NoMessageError(f"topic {topic}: no message within {args.timeout:g} s")
         start = time.monotonic()
         next_print = start + 1.0
         while args.duration is None or time.monotonic() - start < args.duration:
@@ -249,7 +262,7 @@ def hz(args: argparse.Namespace) -> int:
                 print(stats.to_text() if stats else f"{topic}: {meter.count} message(s) so far", flush=True)
     stats = meter.stats()
     if stats is None:
-        raise NoMessageError(f"topic {topic}: {meter.count} message(s) in {args.duration:g} s, need 2 for a rate")
+        raise NoMessageError(f"topic {topic}: {meter.count} message(s), need 2 for a rate")
     print(json.dumps({"topic": topic, **stats.to_dict()}) if args.json else stats.to_text())
     return 0
 

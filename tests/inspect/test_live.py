@@ -1,0 +1,166 @@
+"""Live inspection against a running simulation: topics, echo, hz, diag, and the Foxglove bridge.
+
+One ROS run of the default scenario runs in the background for the whole module (the session's
+ROS_DOMAIN_ID, loopback discovery: tests/conftest.py). The inspectors join only once the
+integrator has logged "lockstep start": the lockstep start-up check counts matched readers, and
+an inspector that joined earlier would count as one (docs/live_inspection.md). The run gets 60 s
+of sim time so it is still stepping when the last test ends; it is stopped with SIGINT.
+"""
+
+import asyncio
+import json
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from transmission_sim.bag import TOPICS, message_definition, typestore
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "config" / "scenarios" / "mt_rattle_3rd_overdrive.yaml"
+
+
+def _cli(*args, timeout=60):
+    return subprocess.run([sys.executable, "-m", "transmission_sim.cli", *args], capture_output=True,
+                          text=True, timeout=timeout, cwd=ROOT)
+
+
+@pytest.fixture(scope="module")
+def live_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("live") / "run"
+    log = open(out.with_name("run.out"), "wb")
+    proc = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO),
+                             "--out", str(out), "--duration", "60"],
+                            stdout=log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
+    integrator_log = out.with_name(out.name + ".logs") / "driveline_integrator.log"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        if integrator_log.exists() and "lockstep start" in integrator_log.read_text(errors="replace"):
+            break
+        time.sleep(0.2)
+    else:
+        proc.kill()
+        proc.wait()
+        pytest.fail(f"the run did not start stepping: {out.with_name('run.out').read_text()}")
+    yield out
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        rc = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        log.close()
+    assert rc in (0, 130), out.with_name("run.out").read_text()
+    assert (out / "metadata.yaml").exists()  # the bag keeps what was recorded
+
+
+def test_topics(live_run):
+    r = _cli("topics", "--json", "--duration", "1.0")
+    assert r.returncode == 0, r.stderr
+    rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
+    state = rows["/driveline/state"]
+    assert state["type"] == "transmission_sim_msgs/msg/DrivelineState"
+    assert state["publishers"] == 1 and state["subscribers"] >= 2  # housing estimator, recorder
+    assert state["rate_hz"] > 0
+    assert rows["/clock"]["type"] == "rosgraph_msgs/msg/Clock" and rows["/clock"]["rate_hz"] > 0
+    assert "/rosout" not in rows
+    text = _cli("topics", "--duration", "0")
+    assert text.returncode == 0 and text.stdout.splitlines()[0].split() == ["topic", "type", "pubs", "subs", "rate", "(Hz)"]
+
+
+def test_echo_field_once(live_run):
+    r = _cli("echo", "/driveline/state", "--field", "step", "--once")
+    assert r.returncode == 0, r.stderr
+    assert int(r.stdout.strip()) >= 0
+
+
+def test_echo_message_and_nested_field(live_run):
+    r = _cli("echo", "/driveline/state", "--once")
+    assert r.returncode == 0, r.stderr
+    assert "body_names: [flywheel, hub, input, counter, output, unloaded]" in r.stdout
+    assert "mesh_force_n: [" in r.stdout and "# 60 values" in r.stdout
+    r = _cli("echo", "/driveline/state", "--field", "header.stamp.nanosec", "--count", "2")
+    assert r.returncode == 0, r.stderr
+    values = r.stdout.split("---")
+    assert len(values) == 2 and all(int(v) % 1_000_000 == 0 for v in values)  # on the 1 ms grid
+
+
+def test_hz_clock(live_run):
+    r = _cli("hz", "/clock", "--duration", "2", "--json")
+    assert r.returncode == 0, r.stderr
+    stats = json.loads(r.stdout)
+    assert 50.0 < stats["rate_hz"] < 20_000.0, stats  # lockstep: machine-paced, about 1 kHz here
+    assert stats["sim_rate_hz"] == pytest.approx(1000.0)  # stamps 1 ms apart
+    assert 0.0 <= stats["min_s"] <= stats["max_s"] and stats["std_s"] >= 0.0
+    assert stats["real_time_factor"] > 0.0
+
+
+def test_diag_once(live_run):
+    r = _cli("diag", "--once")
+    assert r.returncode == 0, r.stderr
+    assert "driveline_integrator: OK lockstep" in r.stdout
+    assert any(line.split()[:1] == ["steps"] for line in r.stdout.splitlines())
+
+
+def test_unknown_topic_and_field(live_run):
+    r = _cli("echo", "/no/such/topic", "--once", "--discovery-timeout", "1")
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "/no/such/topic" in r.stderr and "not found" in r.stderr
+    r = _cli("echo", "/driveline/state", "--field", "spead_rad_s", "--once")
+    assert r.returncode == 2 and "spead_rad_s" in r.stderr and "/driveline/state" in r.stderr
+
+
+async def _foxglove_client(port):
+    import websockets
+
+    async with websockets.connect(f"ws://127.0.0.1:{port}",
+                                  subprotocols=["foxglove.sdk.v1", "foxglove.websocket.v1"]) as ws:
+        subprotocol = ws.subprotocol
+        info = json.loads(await asyncio.wait_for(ws.recv(), 10))
+        channels = {}
+        while len(channels) < len(TOPICS):
+            msg = json.loads(await asyncio.wait_for(ws.recv(), 10))
+            if msg["op"] == "advertise":
+                channels.update({c["topic"]: c for c in msg["channels"]})
+        await ws.send(json.dumps({"op": "subscribe",
+                                  "subscriptions": [{"id": 7, "channelId": channels["/driveline/state"]["id"]}]}))
+        while True:
+            frame = await asyncio.wait_for(ws.recv(), 20)
+            if isinstance(frame, bytes) and frame[0] == 0x01:  # MessageData
+                return subprotocol, info, channels, frame
+
+
+def test_foxglove_bridge(live_run):
+    bridge = subprocess.Popen([sys.executable, "-m", "transmission_sim.inspect.foxglove_bridge", "--port", "0"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
+    try:
+        first = bridge.stdout.readline()
+        assert first.startswith("foxglove bridge: ws://127.0.0.1:"), first
+        port = int(first.split("ws://127.0.0.1:")[1].split()[0])
+        subprotocol, info, channels, frame = asyncio.run(_foxglove_client(port))
+    finally:
+        bridge.send_signal(signal.SIGINT)
+        rest, _ = bridge.communicate(timeout=30)
+    assert bridge.returncode == 0, rest
+    assert subprotocol == "foxglove.sdk.v1"  # foxglove-sdk 0.30: the v1 protocol under its new name
+    assert info["op"] == "serverInfo"
+    assert set(channels) == set(TOPICS)
+    for topic, msgtype in TOPICS.items():
+        c = channels[topic]
+        assert (c["encoding"], c["schemaName"], c["schemaEncoding"]) == ("cdr", msgtype, "ros2msg")
+        assert c["schema"] == message_definition(msgtype)
+    assert "float64[] speed_rad_s" in channels["/driveline/state"]["schema"]
+    assert "MSG: std_msgs/msg/Header" in channels["/driveline/state"]["schema"]
+    op, sub_id, log_time = struct.unpack_from("<BIQ", frame, 0)
+    assert sub_id == 7
+    msg = typestore().deserialize_cdr(frame[13:], "transmission_sim_msgs/msg/DrivelineState")
+    assert log_time == msg.step * 1_000_000  # log time = sim-time stamp of the step
+    assert list(msg.body_names)[0] == "flywheel"
