@@ -126,6 +126,20 @@ def cmd_tcu_import(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from transmission_sim.report import make_report
+
+    result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip)
+    print(f"report           {result.out / 'summary.html'}\nfigures          {len(result.figures)} PNG")
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from transmission_sim.sweep.command import run
+
+    return run(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="transmission-sim", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"transmission-sim {__version__}")
@@ -171,6 +185,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("tcu-import", help="CSV of recorded TCU variables -> /tcu/command bag (tcu: {kind: bag})")
     add_tcu_import_arguments(p)
     p.set_defaults(func=cmd_tcu_import)
+    p = sub.add_parser("report", help="PNG figures + summary page (Markdown, HTML) of a bag")
+    p.add_argument("bag", help="bag directory")
+    p.add_argument("--out", required=True, help="report directory (must not exist)")
+    p.add_argument("--skip", type=float, default=None, help="transient skipped by the indices (s); default: the run's indices.skip_s")
+    p.set_defaults(func=cmd_report)
+    from transmission_sim.sweep.command import add_arguments as add_sweep_arguments
+
+    p = sub.add_parser("sweep", help="parameter study: offline runs on all cores or a Dask cluster, resumable")
+    add_sweep_arguments(p)
+    p.set_defaults(func=cmd_sweep)
     return parser
 
 
