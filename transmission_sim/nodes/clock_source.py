@@ -16,7 +16,7 @@ from rosgraph_msgs.msg import Clock
 
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
-from transmission_sim.nodes.runtime import StopFlag, load_node_scenario
+from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, spin_batched
 
 
 class ClockDrivenSource(Node):
@@ -29,6 +29,7 @@ class ClockDrivenSource(Node):
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
         self.readers = int(self.declare_parameter("readers", 2).value)
         self.pending: list[Any] = []
+        self.received = 0
         self.make: Callable[[int, int], Any] | None = None
         self.pub = self.create_publisher(msg_type, topic, STEP_QOS)
         self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
@@ -40,8 +41,8 @@ class ClockDrivenSource(Node):
             self.get_logger().error(f"/clock {t_ns} ns is not on the exchange grid of {self.step_ns} ns")
             return
         assert self.make is not None
+        self.received += 1
         self.pending.append(self.make(step, t_ns))
-        self.flush()
 
     def flush(self) -> None:
         if self.pending and self.pub.get_subscription_count() >= self.readers:
@@ -51,7 +52,5 @@ class ClockDrivenSource(Node):
 
 
 def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:
-    """Spin until stopped; the work happens in the /clock callback."""
-    while not stop.is_set:
-        executor.spin_once(timeout_sec=0.05)
-        node.flush()
+    """Spin in batches until stopped; messages built in the /clock callback go out per batch."""
+    spin_batched(executor, stop, lambda: node.received, after=node.flush)

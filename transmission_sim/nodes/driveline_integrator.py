@@ -54,7 +54,7 @@ class DrivelineIntegrator(Node):
         self.expect_housing = bool(self.declare_parameter("housing", True).value)
         self.expect_recorder = bool(self.declare_parameter("recorder", True).value)
         self.housing_window = int(self.declare_parameter("housing_window", 50).value)
-        self.lookahead = max(1, int(self.declare_parameter("lookahead", 16).value))
+        self.lookahead = max(1, int(self.declare_parameter("lookahead", 64).value))
         self.startup_timeout_s = float(self.declare_parameter("startup_timeout_s", 60.0).value)
         self.summary_path = str(self.declare_parameter("summary", "").value)
         run = self.scenario.run
