@@ -1,9 +1,9 @@
 """A clock-driven source node: on /clock for step k, publish one message for step k.
 
 Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
-scenario, wrapped in the same ports. A message is held back until the publisher has matched at
-``readers`` readers (parameter, default 2: the integrator and the recorder), so that no step is
-published before every reader is matched: DDS does not replay volatile samples to late joiners.
+scenario, wrapped in the same ports. Messages are held back until every node named in
+``readers`` (parameter, default "driveline_integrator,recorder") is matched, and go out once per
+batch of /clock messages (the integrator announces /clock ahead, see driveline_integrator).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from rosgraph_msgs.msg import Clock
 
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
-from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, spin_batched
+from transmission_sim.nodes.runtime import HeldPublisher, StopFlag, load_node_scenario, readers_parameter, spin_batched
 
 
 class ClockDrivenSource(Node):
@@ -27,11 +27,9 @@ class ClockDrivenSource(Node):
         self.stop = stop
         self.scenario = load_node_scenario(self)
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
-        self.readers = int(self.declare_parameter("readers", 2).value)
-        self.pending: list[Any] = []
         self.received = 0
         self.make: Callable[[int, int], Any] | None = None
-        self.pub = self.create_publisher(msg_type, topic, STEP_QOS)
+        self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
         self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
 
     def _on_clock(self, msg: Any) -> None:
@@ -42,15 +40,9 @@ class ClockDrivenSource(Node):
             return
         assert self.make is not None
         self.received += 1
-        self.pending.append(self.make(step, t_ns))
-
-    def flush(self) -> None:
-        if self.pending and self.pub.get_subscription_count() >= self.readers:
-            for msg in self.pending:
-                self.pub.publish(msg)
-            self.pending.clear()
+        self.out.publish(self.make(step, t_ns))
 
 
 def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:
     """Spin in batches until stopped; messages built in the /clock callback go out per batch."""
-    spin_batched(executor, stop, lambda: node.received, after=node.flush)
+    spin_batched(executor, stop, lambda: node.received, after=node.out.flush)

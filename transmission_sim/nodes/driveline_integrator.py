@@ -42,7 +42,8 @@ from transmission_sim.model import Simulator, compile_model
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
-from transmission_sim.nodes.runtime import LockstepTimeout, StopFlag, load_node_scenario, run_node, spin_until
+from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
+                                            run_node, spin_until)
 from transmission_sim_msgs.msg import DrivelineState, EngineExcitation, HousingAcceleration, TcuCommand
 
 
@@ -90,20 +91,23 @@ class DrivelineIntegrator(Node):
         self.housing_done = max(self.housing_done, int(msg.step))
 
     def missing_peers(self) -> list[str]:
-        """Peers not yet matched, in words, for the start-up wait and its error."""
+        """Peers (by node name) not yet matched on each topic, in words, for the start-up wait."""
+        clock_readers = ("engine_excitation", "tcu_replay") + (("recorder",) if self.expect_recorder else ())
+        state_readers = (("housing_estimator",) if self.expect_housing else ()) + (
+            ("recorder",) if self.expect_recorder else ())
+        checks = [
+            ("/engine/excitation", ("engine_excitation",), "publisher", self.ex_sub.get_publisher_count()),
+            ("/tcu/command", ("tcu_replay",), "publisher", self.cmd_sub.get_publisher_count()),
+            ("/clock", clock_readers, "subscriber", self.clock_pub.get_subscription_count()),
+            ("/driveline/state", state_readers, "subscriber", self.state_pub.get_subscription_count()),
+        ]
+        if self.expect_housing:
+            checks.append(("/housing/acceleration", ("housing_estimator",), "publisher",
+                           self.housing_sub.get_publisher_count()))
         missing = []
-        if self.ex_sub.get_publisher_count() < 1:
-            missing.append("no publisher on /engine/excitation (engine_excitation)")
-        if self.cmd_sub.get_publisher_count() < 1:
-            missing.append("no publisher on /tcu/command (tcu_replay or an external TCU)")
-        clock_readers = 2 + int(self.expect_recorder)
-        if self.clock_pub.get_subscription_count() < clock_readers:
-            missing.append(f"/clock has {self.clock_pub.get_subscription_count()} of {clock_readers} subscribers")
-        state_readers = int(self.expect_housing) + int(self.expect_recorder)
-        if self.state_pub.get_subscription_count() < state_readers:
-            missing.append(f"/driveline/state has {self.state_pub.get_subscription_count()} of {state_readers} subscribers")
-        if self.expect_housing and self.housing_sub.get_publisher_count() < 1:
-            missing.append("no publisher on /housing/acceleration (housing_estimator)")
+        for topic, names, kind, matched in checks:
+            for name in missing_endpoints(self, topic, names, kind, matched):
+                missing.append(f"{topic}: {kind} {name} missing")
         return missing
 
     def wait_for(self, executor: Any, step: int) -> None:

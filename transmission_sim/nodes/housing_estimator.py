@@ -5,7 +5,7 @@ Ports: input /driveline/state (step k: ``mesh_force_n`` [sample][mesh]); output
 ``housing.frf`` file; the shipped one is synthetic (its name says so and travels in ``frf_set``).
 The convolution is streaming (``model.housing.HousingEstimator``): its history carries over from
 step to step, so the output equals the offline convolution of the whole run. Messages are held
-back until ``readers`` readers are matched (parameter, default 2: the integrator and the recorder).
+back until every node named in ``readers`` is matched (parameter, default "driveline_integrator,recorder").
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ from transmission_sim.model import compile_model
 from transmission_sim.model.housing import HousingEstimator, load_frf_set
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
-from transmission_sim.nodes.runtime import StopFlag, load_node_scenario, run_node, spin_batched
+from transmission_sim.nodes.runtime import (HeldPublisher, StopFlag, load_node_scenario, readers_parameter, run_node,
+                                            spin_batched)
 from transmission_sim_msgs.msg import DrivelineState, HousingAcceleration
 
 
@@ -31,28 +32,21 @@ class HousingEstimatorNode(Node):
         self.frf = load_frf_set(scenario.housing.frf)
         self.sample_period_s = 1.0 / scenario.run.output_rate_hz
         self.estimator = HousingEstimator(self.frf, model.mesh_names, self.sample_period_s)
-        self.readers = int(self.declare_parameter("readers", 2).value)
-        self.pending: list[Any] = []
         self.received = 0
-        self.pub = self.create_publisher(HousingAcceleration, "/housing/acceleration", STEP_QOS)
+        self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,
+                                 readers_parameter(self))
         self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
 
     def _on_state(self, msg: Any) -> None:
         self.received += 1
         acc = self.estimator.process(convert.mesh_forces(msg))
-        self.pending.append(convert.housing_acceleration_msg(
+        self.out.publish(convert.housing_acceleration_msg(
             HousingAcceleration, int(msg.step), convert.stamp_ns(msg.header.stamp), self.sample_period_s,
             tuple(self.estimator.output_names), acc, self.frf.name))
 
-    def flush(self) -> None:
-        if self.pending and self.pub.get_subscription_count() >= self.readers:
-            for out in self.pending:
-                self.pub.publish(out)
-            self.pending.clear()
-
 
 def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
-    spin_batched(executor, stop, lambda: node.received, after=node.flush)
+    spin_batched(executor, stop, lambda: node.received, after=node.out.flush)
 
 
 def main(args: list[str] | None = None) -> None:

@@ -69,6 +69,59 @@ def load_node_scenario(node: Node) -> Any:
     return load_scenario(path, overrides=overrides)
 
 
+def missing_endpoints(node: Node, topic: str, names: tuple[str, ...], kind: str, matched: int) -> list[str]:
+    """Names of ``names`` that are not yet ``kind`` ("subscriber"/"publisher") of ``topic``.
+
+    Both the graph (which node it is) and the local match count (``matched``: DDS has matched
+    our endpoint with that many peers) must agree, so that an inspector joining early is not
+    taken for the recorder, and no step is sent before the named readers can receive it.
+    """
+    infos = (node.get_subscriptions_info_by_topic(topic) if kind == "subscriber"
+             else node.get_publishers_info_by_topic(topic))
+    present = {info.node_name for info in infos}
+    missing = [n for n in names if n not in present]
+    if not missing and matched < len(names):
+        missing = [f"{len(names) - matched} of {', '.join(names)} (not matched yet)"]
+    return missing
+
+
+class HeldPublisher:
+    """A publisher that holds messages until every node named in ``readers`` is matched.
+
+    DDS does not replay volatile samples to late joiners, so a lockstep step published before
+    the recorder (say) is matched would be lost to it.
+    """
+
+    def __init__(self, node: Node, msg_type: type, topic: str, qos: Any, readers: tuple[str, ...]) -> None:
+        self.node = node
+        self.pub = node.create_publisher(msg_type, topic, qos)
+        self.readers = readers
+        self.pending: list[Any] = []
+        self._ready = False
+
+    def ready(self) -> bool:
+        """True once every named reader is matched (checked until it first holds)."""
+        if not self._ready:
+            self._ready = not missing_endpoints(self.node, self.pub.topic_name, self.readers, "subscriber",
+                                                self.pub.get_subscription_count())
+        return self._ready
+
+    def publish(self, msg: Any) -> None:
+        self.pending.append(msg)
+
+    def flush(self) -> None:
+        if self.pending and self.ready():
+            for msg in self.pending:
+                self.pub.publish(msg)
+            self.pending.clear()
+
+
+def readers_parameter(node: Node) -> tuple[str, ...]:
+    """The ``readers`` parameter: comma-separated node names a held publisher waits for."""
+    text = str(node.declare_parameter("readers", "driveline_integrator,recorder").value)
+    return tuple(n for n in text.split(",") if n)
+
+
 def spin_until(executor: Any, stop: StopFlag, done: Callable[[], bool], timeout_s: float,
                poll_s: float = 0.05) -> bool:
     """Spin until ``done()`` or the stop flag or ``timeout_s`` (monotonic); True when done."""
