@@ -158,8 +158,16 @@ class SweepPlan:
 
     @property
     def varied_axes(self) -> tuple[Axis, ...]:
-        """Axes with more than one value (the dimensions of the plots)."""
-        return tuple(a for a in self.axes if len(a.spec.values) > 1)
+        """Axes that take more than one value (the dimensions of the plots).
+
+        In a grid: more than one value; in samples mode also a range whose ends differ.
+        """
+        def varies(a: Axis) -> bool:
+            if len(a.spec.values) > 1:
+                return True
+            return self.mode == "samples" and a.spec.kind != "list" and a.spec.start != a.spec.stop
+
+        return tuple(a for a in self.axes if varies(a))
 
     def points(self) -> list[Point]:
         """The points of the plan, in plan order."""

@@ -57,10 +57,29 @@ def _value(row: dict[str, Any], key: str) -> float:
 
 
 def _axis_label(axis: Axis) -> str:
-    label = axis.path
-    if axis.linked:
-        label += "  (with " + ", ".join(p for p, _ in axis.linked) + ")"
-    return label
+    return axis.path
+
+
+def _linked_note(axes: Sequence[Axis]) -> str:
+    """Title suffix naming the linked paths (kept out of the axis labels, which must fit)."""
+    parts = [f"{p} with {a.path.rsplit('.', 1)[-1]}" for a in axes for p, _ in a.linked]
+    return ("\nlinked: " + "; ".join(parts)) if parts else ""
+
+
+def _log_axis(axis: Axis) -> bool:
+    """Log scale for ``log:`` ranges and for positive numeric lists spaced more evenly in log."""
+    if axis.spec.kind == "log":
+        return True
+    if axis.spec.kind != "list" or not axis.spec.numeric or len(axis.spec.values) < 3:
+        return False
+    v = np.asarray(axis.spec.values, dtype=float)
+    if not (np.all(v > 0) and v.max() / v.min() >= 10.0):
+        return False
+
+    def spread(d: np.ndarray) -> float:
+        return float(np.std(d) / abs(np.mean(d))) if np.mean(d) != 0 else math.inf
+
+    return spread(np.diff(np.log(v))) < spread(np.diff(v))
 
 
 def _fmt(v: Any) -> str:
@@ -86,7 +105,7 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     ax.set_xticks(x, labels, rotation=30 if len(labels) > 8 else 0, fontsize=8)
     ax.set_xlabel(_axis_label(axis))
     ax.set_ylabel(f"{title} ({unit})")
-    ax.set_title(f"{title} over {axis.path}")
+    ax.set_title(f"{title} over {axis.path}{_linked_note([axis])}", fontsize=10)
     ax.grid(True, axis="y", alpha=0.3)
     return fig
 
@@ -126,12 +145,13 @@ def _map(plan: SweepPlan, axes: tuple[tuple[int, Axis], tuple[int, Axis]], rows:
                                                 (ax_y, y_labels, ax.set_yticks, y, ax.set_yscale)):
         if labels is not None:
             setter(ticks, labels)
-        elif axis.spec.kind == "log":
+        elif _log_axis(axis):
             scale("log")
     ax.set_xlabel(_axis_label(ax_x))
     ax.set_ylabel(_axis_label(ax_y))
     failed = int(np.count_nonzero(~np.isfinite(z)))
-    ax.set_title(f"{title}" + (f"  ({failed} failed / pending points blank)" if failed else ""))
+    ax.set_title(f"{title}" + (f"  ({failed} failed / pending points blank)" if failed else "")
+                 + _linked_note([ax_x, ax_y]), fontsize=10)
     return fig
 
 
@@ -149,12 +169,12 @@ def _samples(plan: SweepPlan, axes: Sequence[Axis], rows: Sequence[dict[str, Any
         sc = ax.scatter(xs, ys, c=np.ma.masked_invalid(vals), cmap="viridis", norm=_norm(vals), s=40)
         fig.colorbar(sc, ax=ax, label=f"{title} ({unit})")
         ax.set_ylabel(_axis_label(axes[1]))
-        if axes[1].spec.kind == "log":
+        if _log_axis(axes[1]):
             ax.set_yscale("log")
-    if axes[0].spec.kind == "log":
+    if _log_axis(axes[0]):
         ax.set_xscale("log")
     ax.set_xlabel(_axis_label(axes[0]))
-    ax.set_title(f"{title} (Latin hypercube, {len(rows)} points)")
+    ax.set_title(f"{title} (Latin hypercube, {len(rows)} points){_linked_note(axes)}", fontsize=10)
     ax.grid(True, alpha=0.3)
     return fig
 
@@ -164,9 +184,8 @@ def plot_metrics(plan: SweepPlan, rows: Sequence[dict[str, Any]], out_dir: Path)
 
     ``rows`` are the results rows with ``coords`` (see :func:`transmission_sim.sweep.runner`).
     """
-    varied = [(j, a) for j, a in enumerate(plan.axes) if len(a.spec.values) > 1 or plan.mode == "samples"]
-    if plan.mode == "samples":
-        varied = [(j, a) for j, a in varied if a.spec.kind != "list" or len(a.spec.values) > 1]
+    varied_set = {id(a) for a in plan.varied_axes}
+    varied = [(j, a) for j, a in enumerate(plan.axes) if id(a) in varied_set]
     if not varied:
         return [], "no varied parameter: nothing to plot"
     if len(varied) > 2:

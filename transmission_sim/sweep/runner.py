@@ -146,7 +146,7 @@ def validate_point(scenario: Path, overrides: dict[str, Any]) -> str | None:
 
     try:
         load_scenario(scenario, overrides=overrides)
-    except (ModelError, ValueError, TypeError, KeyError) as err:
+    except (ModelError, OSError, ValueError, TypeError, KeyError) as err:
         return f"{type(err).__name__}: {err}"
     return None
 
@@ -262,9 +262,12 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
     stored = {p.id: read_result(out, p.id) for p in points} if out.exists() else {}
     finished = {i for i, r in stored.items()
                 if r is not None and (r["status"] == "ok" or not retry_failed)}
-    pending = [p for p in points if p.id not in finished]
-    seen: set[str] = set()
-    pending = [p for p in pending if not (p.id in seen or seen.add(p.id))]  # duplicates run once
+    pending: list[Point] = []
+    queued: set[str] = set()
+    for p in points:  # a configuration listed twice (repeated values) runs once
+        if p.id not in finished and p.id not in queued:
+            pending.append(p)
+            queued.add(p.id)
     invalid = {p.id: err for p in pending if (err := validate_point(scenario, p.overrides)) is not None}
     if pending and not finished and len(invalid) == len(pending):
         first = pending[0]
@@ -298,6 +301,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
             counts["failed"] += 1
     bar.update(counts["done"], counts["failed"])
     tasks = [(p, str((point_dir(out, p.id) / "bag").resolve())) for p in pending if p.id not in invalid]
+    used: int | str = scheduler if scheduler is not None else min(n_workers, max(len(tasks), 1))
     interrupted = False
     t_compute = time.monotonic()
     try:
@@ -308,7 +312,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
             elif n_workers == 0:
                 _run_inline(scen, tasks, on_result)
             else:
-                _run_pool(scen, tasks, min(n_workers, len(tasks)), on_result)
+                _run_pool(scen, tasks, int(used), on_result)
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -329,8 +333,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         out=out, total=len(points), ok=status["ok"], failed=status["failed"], pending=status["pending"],
         computed=counts["computed"], reused=len(finished), wall_time_s=time.monotonic() - t_start,
         compute_time_s=compute_s, results_json=json_path, results_csv=csv_path, plots=tuple(plots),
-        plot_note=note, interrupted=interrupted,
-        workers=scheduler if scheduler is not None else (0 if n_workers == 0 else min(n_workers, max(len(tasks), 1))),
+        plot_note=note, interrupted=interrupted, workers=used,
     )
     if interrupted:
         if progress is not None:

@@ -1,0 +1,25 @@
+# Seed 004 model, drag x clutch-damper hysteresis map: c_4 (T_D4, unloaded overdrive gear vs output
+# shaft) at 100, 150, 200, 220, 500, 1000 % of baseline with the engine mean torque re-balanced
+# (linked, as in seed004_td4_drag.yaml), against the first-stage hysteresis H1 of the clutch
+# damper (004 eq. 9-12) from 0.5 to 8 N m, the second stage H2 = 2 H1 moving with it (linked; the
+# shipped model has H1 = 2, H2 = 4 N m, docs/seed_004_fit.md).
+# 6 x 5 = 30 points of 1.5 s (indices after 1 s): well under a minute on 2 cores.
+#   transmission-sim sweep --study config/studies/seed004_drag_x_hysteresis.yaml --out /tmp/drag_hyst
+name: seed004_drag_x_hysteresis
+description: >-
+  Seed 004, 3rd engaged, OD unloaded, 950 rpm: rattle index and power loss over the T_D4 drag
+  coefficient c_4 and the clutch-damper hysteresis.
+scenario: ../scenarios/mt_rattle_3rd_overdrive.yaml
+mode: grid
+duration_s: 1.5
+set:
+  indices.skip_s: 1.0
+parameters:
+  - path: model.couplings.drag_unloaded.coefficient_nms_rad
+    values: [0.0112188, 0.0168282, 0.0224376, 0.02468136, 0.056094, 0.112188]
+    linked:
+      engine.mean_torque_nm: [5.39211, 5.59162, 5.79113, 5.87093, 6.98818, 8.98326]
+  - path: model.couplings.clutch.hysteresis1_nm
+    values: [0.5, 1.0, 2.0, 4.0, 8.0]
+    linked:
+      model.couplings.clutch.hysteresis2_nm: [1.0, 2.0, 4.0, 8.0, 16.0]
