@@ -95,7 +95,8 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
         raise SweepError(f"{scenario}: scenario file does not exist")
     if seed is None:
         seed = scenario_seed(Path(scenario), fixed) if mode == "samples" else 0
-    return SweepPlan(scenario=Path(scenario), axes=tuple(axes), mode=mode, samples=samples,  # type: ignore[arg-type]
+    return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
+                     mode=mode, samples=samples,  # type: ignore[arg-type]
                      seed=seed, fixed=fixed, name=name)
 
 

@@ -100,8 +100,9 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     x = np.arange(len(labels))
     ax.bar(x, np.nan_to_num(values, nan=0.0), color="tab:blue")
     for xi, v in zip(x, values, strict=True):
-        ax.annotate("failed / pending" if not math.isfinite(v) else f"{v:.3g}", xy=(xi, 0 if not math.isfinite(v) else v),
-                    ha="center", va="bottom", fontsize=8, color="tab:red" if not math.isfinite(v) else "k")
+        ok = math.isfinite(v)
+        ax.annotate(f"{v:.3g}" if ok else "failed / pending", xy=(xi, v if ok else 0.0),
+                    ha="center", va="bottom", fontsize=8, color="k" if ok else "tab:red")
     ax.set_xticks(x, labels, rotation=30 if len(labels) > 8 else 0, fontsize=8)
     ax.set_xlabel(_axis_label(axis))
     ax.set_ylabel(f"{title} ({unit})")

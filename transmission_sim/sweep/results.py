@@ -122,7 +122,8 @@ def _csv_value(v: Any) -> str:
     return str(v)
 
 
-def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path) -> tuple[Path, Path, list[dict[str, Any]]]:
+def write_tables(plan: SweepPlan, points: Sequence[Point],
+                 out: Path) -> tuple[Path, Path, list[dict[str, Any]]]:
     """Write ``results.json`` and ``results.csv`` (atomically) and return their paths and rows."""
     rows = table_rows(plan, points, out)
     metrics = _metric_names(rows)

@@ -214,7 +214,8 @@ def _run_dask(scenario: str, tasks: Sequence[Task], address: str, on_result: OnR
     try:
         futures = {}
         for p, bag in tasks:
-            f = client.submit(run_point, scenario, p.overrides, bag, key=f"sweep-point-{p.id}-{run}", pure=False)
+            f = client.submit(run_point, scenario, p.overrides, bag,
+                              key=f"sweep-point-{p.id}-{run}", pure=False)
             futures[f] = p
         try:
             for fut in as_completed(list(futures)):
