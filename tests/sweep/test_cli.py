@@ -24,8 +24,8 @@ def _mtimes(out: Path) -> dict[str, int]:
 
 def test_ctrl_c_loses_nothing_finished_and_rerun_resumes(tmp_path):
     out = tmp_path / "sweep"
-    args = _cmd(str(SCENARIO), "--set", f"{C4}=log:0.0112188:0.112188:6", "--set", "indices.skip_s=0.05",
-                "--duration", "0.25", "--workers", "1", "--out", str(out))
+    args = _cmd(str(SCENARIO), "--set", f"{C4}=log:0.0112188:0.112188:8", "--set", "indices.skip_s=0.05",
+                "--duration", "0.5", "--workers", "1", "--out", str(out))
     proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while not _mtimes(out) and time.monotonic() < deadline and proc.poll() is None:
@@ -35,20 +35,20 @@ def test_ctrl_c_loses_nothing_finished_and_rerun_resumes(tmp_path):
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
     finished = _mtimes(out)
-    assert 1 <= len(finished) < 6
+    assert 1 <= len(finished) < 8
     doc = json.loads((out / "results.json").read_text())
     statuses = [p["status"] for p in doc["points"]]
-    assert statuses.count("ok") == len(finished) and statuses.count("pending") == 6 - len(finished)
+    assert statuses.count("ok") == len(finished) and statuses.count("pending") == 8 - len(finished)
 
     rerun = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert rerun.returncode == 0, rerun.stderr
     assert f"{len(finished)} reused" in rerun.stdout
     after = _mtimes(out)
-    assert len(after) == 6
+    assert len(after) == 8
     for pid, mtime in finished.items():
         assert after[pid] == mtime
     doc = json.loads((out / "results.json").read_text())
-    assert [p["status"] for p in doc["points"]] == ["ok"] * 6
+    assert [p["status"] for p in doc["points"]] == ["ok"] * 8
 
 
 def test_study_file_with_short_runs(tmp_path):

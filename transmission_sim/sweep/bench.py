@@ -2,14 +2,16 @@
 
 ::
 
-    tools/ros_env.sh python -m transmission_sim.sweep.bench [--points 8] [--duration 1.0] [--workers 2]
+    tools/ros_env.sh python -m transmission_sim.sweep.bench [--points 16] [--duration 1.5] [--workers 2]
 
 Runs the same plan (the seed 004 T_D4 drag values, ``--points`` of them, ``--duration`` s each)
 once on 1 worker and once on ``--workers`` workers, each into a fresh temporary directory, and
 reports points per second, the speed-up, whether the two results.json are identical, and the
 1-minute load average before each run (the floor only means something when the cores are free).
 The pool start-up (spawn, imports, numba cache load) is part of the measured time, as it is for a
-user. Prints one JSON object.
+user: about 2 s per pool (spawn, imports, numba cache), against about 0.65 s per 1.5 s point, so
+few points cannot reach the floor (8 points: 1.70x, 16 points: 1.83x on 2 free cores). Prints one
+JSON object.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ def _plan(points: int, duration_s: float, scenario: Path) -> SweepPlan:
                      fixed={"run.duration_s": duration_s, "indices.skip_s": min(0.5, duration_s / 2)})
 
 
-def throughput(points: int = 8, duration_s: float = 1.0, workers: int = 2,
+def throughput(points: int = 16, duration_s: float = 1.5, workers: int = 2,
                scenario: Path = BENCH_SCENARIO) -> dict[str, Any]:
     """Measure the sweep throughput on 1 and on ``workers`` local workers (module docstring)."""
     plan = _plan(points, duration_s, scenario)
@@ -60,8 +62,8 @@ def throughput(points: int = 8, duration_s: float = 1.0, workers: int = 2,
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m transmission_sim.sweep.bench", description=__doc__.splitlines()[0])
-    p.add_argument("--points", type=int, default=8)
-    p.add_argument("--duration", type=float, default=1.0, help="run.duration_s per point (s)")
+    p.add_argument("--points", type=int, default=16)
+    p.add_argument("--duration", type=float, default=1.5, help="run.duration_s per point (s)")
     p.add_argument("--workers", type=int, default=2)
     args = p.parse_args(argv)
     print(json.dumps(throughput(args.points, args.duration, args.workers), indent=2))
