@@ -139,3 +139,30 @@ def test_bad_study_names_file_and_key(tmp_path):
     bad.write_text(yaml.safe_dump({"scenario": str(SCENARIO), "parameters": [], "colour": 1}))
     with pytest.raises(SweepError, match="colour"):
         load_study(bad)
+
+
+def _args(*argv: str):
+    import argparse
+
+    from transmission_sim.sweep.command import add_arguments
+
+    p = argparse.ArgumentParser()
+    add_arguments(p)
+    return p.parse_args(list(argv))
+
+
+def test_single_valued_set_is_a_fixed_override():
+    from transmission_sim.sweep.command import plan_from_args
+
+    plan = plan_from_args(_args(str(SCENARIO), "--set", "indices.skip_s=0.1", "--set", "run.seed=1,2",
+                                "--duration", "0.2", "--out", "x"))
+    assert plan.fixed == {"indices.skip_s": 0.1, "run.duration_s": 0.2}
+    assert [a.path for a in plan.axes] == ["run.seed"]
+    study = plan_from_args(_args("--study", str(STUDIES / "seed004_td4_drag.yaml"), "--set", "indices.skip_s=0.2",
+                                 "--duration", "0.3", "--out", "x"))
+    assert study.fixed == {"indices.skip_s": 0.2, "run.duration_s": 0.3}
+    with pytest.raises(SweepError, match="both given"):
+        plan_from_args(_args(str(SCENARIO), "--set", "run.duration_s=1", "--set", "run.seed=1,2",
+                             "--duration", "2", "--out", "x"))
+    with pytest.raises(SweepError, match="no parameter to sweep"):
+        plan_from_args(_args(str(SCENARIO), "--set", "run.seed=1", "--out", "x"))

@@ -61,29 +61,33 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
         SweepError: Naming the argument.
     """
     params = args.params or []
+    seed: int | None
     if args.study:
         if args.scenario:
             raise SweepError("give either SCENARIO or --study, not both")
         plan = load_study(args.study)
-        extra = axes_from_cli(params)
         fixed = dict(plan.fixed)
         axes = list(plan.axes)
-        for a in extra:  # a single-valued --set is a fixed override on top of the study
-            if len(a.spec.values) == 1 and not a.linked:
-                fixed[a.path] = a.spec.values[0]
-                axes = [b for b in axes if b.path != a.path]
-            else:
-                axes.append(a)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
         scenario, name = plan.scenario, plan.name
     else:
         if not args.scenario:
             raise SweepError("give a SCENARIO (or --study FILE)")
         scenario, name = Path(args.scenario), ""
-        axes = list(axes_from_cli(params))
-        fixed = {}
+        fixed, axes = {}, []
         mode, samples, seed = "grid", 0, None
+    for a in axes_from_cli(params):
+        # a single-valued --set is a fixed override (on top of a study: it replaces the study's)
+        if len(a.spec.values) == 1 and not a.linked:
+            if a.path in fixed and not args.study:
+                raise SweepError(f"--set {a.path} given twice")
+            fixed[a.path] = a.spec.values[0]
+            axes = [b for b in axes if b.path != a.path]
+        else:
+            axes.append(a)
     if args.duration is not None:
+        if "run.duration_s" in fixed and not args.study:
+            raise SweepError("--duration and --set run.duration_s=... both given")
         fixed["run.duration_s"] = float(args.duration)
     if args.samples is not None:
         mode, samples = "samples", int(args.samples)
@@ -95,6 +99,8 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
         raise SweepError(f"{scenario}: scenario file does not exist")
     if seed is None:
         seed = scenario_seed(Path(scenario), fixed) if mode == "samples" else 0
+    if not axes:
+        raise SweepError("no parameter to sweep: give a --set PATH=VALUES with more than one value")
     return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
                      mode=mode, samples=samples,  # type: ignore[arg-type]
                      seed=seed, fixed=fixed, name=name)

@@ -22,6 +22,7 @@ Executors (same tasks, same results, so the same files):
 - Dask: ``scheduler="tcp://HOST:PORT"``: ``distributed.Client(scheduler)``, one task per point.
   Workers write the bags to the paths given (share the sweep directory between the machines,
   e.g. NFS, to keep the bags); the results travel back to this process, which writes them.
+  The client connects before anything is written: an unreachable scheduler writes nothing.
 """
 
 from __future__ import annotations
@@ -201,33 +202,41 @@ def _run_pool(scenario: str, tasks: Sequence[Task], workers: int, on_result: OnR
     ex.shutdown(wait=True)
 
 
-def _run_dask(scenario: str, tasks: Sequence[Task], address: str, on_result: OnResult) -> None:
+def _connect_dask(address: str) -> Any:
+    """``distributed.Client(address)``; SweepError naming the address when it cannot connect."""
     try:
-        from distributed import Client, as_completed
+        from distributed import Client
     except ImportError as err:
         raise SweepError(f"--scheduler {address}: dask.distributed is not installed") from err
     try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
+        return Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as err:
         raise SweepError(f"--scheduler {address}: cannot connect: {err}") from err
+
+
+def _run_dask(scenario: str, tasks: Sequence[Task], client: Any, on_result: OnResult) -> None:
+    from distributed import as_completed
+
     run = uuid.uuid4().hex[:8]
+    futures = {}
+    for p, bag in tasks:
+        f = client.submit(run_point, scenario, p.overrides, bag,
+                          key=f"sweep-point-{p.id}-{run}", pure=False)
+        futures[f] = p
     try:
-        futures = {}
-        for p, bag in tasks:
-            f = client.submit(run_point, scenario, p.overrides, bag,
-                              key=f"sweep-point-{p.id}-{run}", pure=False)
-            futures[f] = p
-        try:
-            for fut in as_completed(list(futures)):
-                try:
-                    res = fut.result()
-                except Exception as err:  # lost or killed workers: this point failed
-                    res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
-                on_result(futures[fut], res)
-        except BaseException:
-            client.cancel(list(futures))
-            raise
-    finally:
+        for fut in as_completed(list(futures)):
+            try:
+                res = fut.result()
+            except Exception as err:  # lost or killed workers: this point failed
+                res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
+            on_result(futures[fut], res)
+    except BaseException:
+        client.cancel(list(futures))
+        raise
+
+
+def _close(client: Any) -> None:
+    if client is not None:
         client.close()
 
 
@@ -274,8 +283,14 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         first = pending[0]
         raise SweepError(f"every point of the sweep is invalid; point {first.id} "
                          f"{json.dumps(first.overrides)}: {invalid[first.id]}")
-    out.mkdir(parents=True, exist_ok=True)
-    _check_sweep_json(out, plan)
+    tasks_exist = any(p.id not in invalid for p in pending)
+    client = _connect_dask(scheduler) if scheduler is not None and tasks_exist else None
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        _check_sweep_json(out, plan)
+    except BaseException:
+        _close(client)
+        raise
 
     n_workers = (os.cpu_count() or 1) if workers is None else workers
     bar = Progress(len(set(p.id for p in points)), progress)
@@ -294,22 +309,22 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         counts["failed"] += status == "failed"
         bar.update(counts["done"], counts["failed"])
 
-    for p in pending:
-        if p.id in invalid:
-            write_result(out, result_record(p, "failed", error=invalid[p.id], bag=False))
-            counts["done"] += 1
-            counts["computed"] += 1
-            counts["failed"] += 1
-    bar.update(counts["done"], counts["failed"])
     tasks = [(p, str((point_dir(out, p.id) / "bag").resolve())) for p in pending if p.id not in invalid]
     used: int | str = scheduler if scheduler is not None else min(n_workers, max(len(tasks), 1))
     interrupted = False
     t_compute = time.monotonic()
     try:
+        for p in pending:
+            if p.id in invalid:
+                write_result(out, result_record(p, "failed", error=invalid[p.id], bag=False))
+                counts["done"] += 1
+                counts["computed"] += 1
+                counts["failed"] += 1
+        bar.update(counts["done"], counts["failed"])
         if tasks:
             scen = str(scenario.resolve())
-            if scheduler is not None:
-                _run_dask(scen, tasks, scheduler, on_result)
+            if client is not None:
+                _run_dask(scen, tasks, client, on_result)
             elif n_workers == 0:
                 _run_inline(scen, tasks, on_result)
             else:
@@ -317,6 +332,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        _close(client)
         compute_s = time.monotonic() - t_compute
         bar.close()
         json_path, csv_path, rows = write_tables(plan, points, out)
