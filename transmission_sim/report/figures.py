@@ -65,7 +65,8 @@ def new_figure() -> tuple[Figure, Axes]:
     return fig, fig.add_subplot()
 
 
-def envelope(t: FloatArray, y: FloatArray, max_points: int = ENVELOPE_POINTS) -> tuple[FloatArray, FloatArray]:
+def envelope(t: FloatArray, y: FloatArray,
+             max_points: int = ENVELOPE_POINTS) -> tuple[FloatArray, FloatArray]:
     """Min/max envelope of ``y(t)`` in at most ``max_points`` bins (as a zig-zag line).
 
     Series with at most ``2 * max_points`` samples are returned unchanged.
