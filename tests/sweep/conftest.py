@@ -28,7 +28,7 @@ def clean_sys_path() -> list[str]:
     """``sys.path`` without the ``tests`` directory that pytest's rootdir insertion prepends.
 
     Spawned worker processes (process pool, Dask LocalCluster) inherit ``sys.path``; with
-    ``tests/`` on it, the test packages named like stdlib modules (``tests/inspect``) shadow the
+    ``tests/`` on it, a test package named like a stdlib module (there was a ``tests/inspect``) shadows the
     stdlib in the workers (``inspect.cleandoc`` missing).
     """
     return [p for p in sys.path if Path(p or ".").resolve() != Path(TESTS_DIR).resolve()]
