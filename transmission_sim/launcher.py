@@ -47,6 +47,8 @@ class RunSummary:
     message_counts: dict[str, int]
     domain_id: int
     interrupted: bool = False
+    first_step_wall_s: float = 0.0  # step 0 includes the last DDS discovery between the nodes
+    steady_real_time_factor: float = 0.0  # from the end of step 0 to the end
     failures: list[str] = field(default_factory=list)
     peak_rss_mb: dict[str, float] = field(default_factory=dict)
 
@@ -54,8 +56,8 @@ class RunSummary:
         lines = [
             f"steps            {self.steps}",
             f"sim time         {self.sim_time_s:.3f} s",
-            f"wall time        {self.wall_time_s:.3f} s (stepping loop)",
-            f"real-time factor {self.real_time_factor:.3f}",
+            f"wall time        {self.wall_time_s:.3f} s (stepping loop; step 0 took {self.first_step_wall_s:.3f} s)",
+            f"real-time factor {self.real_time_factor:.3f} (steps 1..N: {self.steady_real_time_factor:.3f})",
             f"ROS_DOMAIN_ID    {self.domain_id}",
             f"bag              {self.bag_path}",
         ]
@@ -232,6 +234,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         sim_time_s=float(integ.get("sim_time_s", 0.0)),
         wall_time_s=float(integ.get("wall_time_s", time.monotonic() - t_start)),
         real_time_factor=float(integ.get("real_time_factor", 0.0)),
+        first_step_wall_s=float(integ.get("first_step_wall_s", 0.0)),
+        steady_real_time_factor=float(integ.get("steady_real_time_factor", 0.0)),
         bag_path=out, message_counts=counts, domain_id=domain_id,
         interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks)
     if out.exists():

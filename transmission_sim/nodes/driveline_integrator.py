@@ -143,6 +143,7 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     log.info(f"lockstep start: {node.n_steps} steps of {node.step_ns} ns")
     t_start = time.monotonic()
     next_diag = t_start + 1.0
+    first_step_s = 0.0  # wall time of step 0: mostly DDS matching of the sources with the recorder
     done = 0
     announced = 0  # /clock has been published for every step < announced
 
@@ -168,6 +169,8 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         node.state_pub.publish(convert.driveline_state_msg(DrivelineState, t_ns, node.model, out))
         done = k + 1
         now = time.monotonic()
+        if k == 0:
+            first_step_s = now - t_start
         if now >= next_diag:
             next_diag = now + 1.0
             wall = now - t_start
@@ -181,7 +184,11 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     summary = {"steps": done, "steps_planned": node.n_steps,
                "sim_time_s": done * node.step_ns / convert.NS_PER_S, "wall_time_s": wall,
                "real_time_factor": (done * node.step_ns / convert.NS_PER_S) / wall if wall > 0 else 0.0,
-               "input_wait_s": node.input_wait_s, "interrupted": bool(stop.is_set)}
+               "first_step_wall_s": first_step_s,
+               "steady_real_time_factor": ((done - 1) * node.step_ns / convert.NS_PER_S) / (wall - first_step_s)
+               if done > 1 and wall > first_step_s else 0.0,
+               "input_wait_s": node.input_wait_s,
+               "interrupted": bool(stop.is_set)}
     if node.summary_path:
         Path(node.summary_path).write_text(json.dumps(summary, indent=2) + "\n")
     log.info(f"lockstep done: {json.dumps(summary)}")
