@@ -98,7 +98,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, overrides=overrides)
     try:
         summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
-                            domain_id=args.domain_id, discovery=args.discovery)
+                            domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,
+                            late_policy=args.late_policy, rt_priority=args.rt_priority, cpu=args.cpu)
     except RunError as err:
         print(f"transmission-sim: run failed: {err}", file=sys.stderr)
         return 1
@@ -158,6 +159,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of this run (default: $ROS_DOMAIN_ID or per run)")
     p.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
                    help="DDS discovery range (default localhost; subnet only on purpose, for a HIL network)")
+    p.add_argument("--realtime", action="store_true",
+                   help="pace the integrator on the wall clock with held inputs (HIL surrogate) instead of lockstep")
+    p.add_argument("--late-policy", choices=("catch_up", "drop"), default="catch_up",
+                   help="realtime: a late step catches up (keep absolute deadlines) or drops the missed deadlines")
+    p.add_argument("--rt-priority", type=int, default=0, help="realtime: SCHED_FIFO priority of the integrator (0 = off)")
+    p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("simulate", help="same physics and bag format, no ROS")
     scenario_args(p, out=True)

@@ -49,6 +49,7 @@ class RunSummary:
     interrupted: bool = False
     first_step_wall_s: float = 0.0  # step 0 includes the last DDS discovery between the nodes
     steady_real_time_factor: float = 0.0  # from the end of step 0 to the end
+    realtime: dict[str, Any] = field(default_factory=dict)  # pacing counters of a realtime run
     failures: list[str] = field(default_factory=list)
     peak_rss_mb: dict[str, float] = field(default_factory=dict)
 
@@ -56,12 +57,19 @@ class RunSummary:
         lines = [
             f"steps            {self.steps}",
             f"sim time         {self.sim_time_s:.3f} s",
-            f"wall time        {self.wall_time_s:.3f} s (stepping loop; step 0 took {self.first_step_wall_s:.3f} s)",
-            f"real-time factor {self.real_time_factor:.3f} (steps 1..N: {self.steady_real_time_factor:.3f})",
+            f"wall time        {self.wall_time_s:.3f} s (stepping loop"
+            + (")" if self.realtime else f"; step 0 took {self.first_step_wall_s:.3f} s)"),
+            f"real-time factor {self.real_time_factor:.3f}"
+            + ("" if self.realtime else f" (steps 1..N: {self.steady_real_time_factor:.3f})"),
             f"ROS_DOMAIN_ID    {self.domain_id}",
             f"bag              {self.bag_path}",
         ]
         lines += [f"  {topic:<26} {count} messages" for topic, count in sorted(self.message_counts.items())]
+        if self.realtime:
+            r = self.realtime
+            lines += [f"realtime         overruns {r['overruns']}, dropped deadlines {r['dropped_deadlines']}, "
+                      f"jitter p50 {r['jitter_p50_ms']:.3f} / p99 {r['jitter_p99_ms']:.3f} / max {r['jitter_max_ms']:.3f} ms, "
+                      f"late inputs {r['late_inputs']} (policy {r['late_policy']})"]
         lines += ["peak RSS         " + ", ".join(f"{n} {mb:.0f} MB" for n, mb in self.peak_rss_mb.items())]
         return "\n".join(lines)
 
@@ -135,10 +143,12 @@ def _tail(path: Path, lines: int = 6) -> str:
 
 def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
               domain_id: int | None = None, discovery: str = "localhost",
-              kill_after_s: dict[str, float] | None = None) -> RunSummary:
+              kill_after_s: dict[str, float] | None = None, realtime: bool = False,
+              late_policy: str = "catch_up", rt_priority: int = 0, cpu: int = -1) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
-    ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
+    ``realtime`` paces the integrator on the wall clock (``late_policy``, ``rt_priority``, ``cpu``:
+    see nodes/driveline_integrator.py). ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
     lockstep started (the integrator's "lockstep start" log line), to test a node dying mid-run.
     """
     out = Path(out).absolute()
@@ -154,8 +164,11 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         "recorder": {"bag": str(out), "final_step": n_steps - 1,
                      "complete_topics": "/driveline/state,/housing/acceleration",
                      "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
-        "driveline_integrator": {"summary": str(summary_file)},
+        "driveline_integrator": {"summary": str(summary_file), "mode": "realtime" if realtime else "lockstep",
+                                 "late_policy": late_policy, "rt_priority": rt_priority, "cpu": cpu},
     }
+    if realtime:  # inputs must not wait for a batch: they are held at their latest value
+        extra["engine_excitation"] = extra["tcu_replay"] = {"batch_pause_s": 0.0}
     procs: dict[str, subprocess.Popen[bytes]] = {}
     files = {}
     interrupted = {"signal": ""}
@@ -236,6 +249,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         real_time_factor=float(integ.get("real_time_factor", 0.0)),
         first_step_wall_s=float(integ.get("first_step_wall_s", 0.0)),
         steady_real_time_factor=float(integ.get("steady_real_time_factor", 0.0)),
+        realtime={k: integ[k] for k in ("overruns", "dropped_deadlines", "jitter_p50_ms", "jitter_p99_ms",
+                                        "jitter_max_ms", "late_inputs", "late_policy") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,
         interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks)
     if out.exists():

@@ -3,7 +3,8 @@
 Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
 scenario, wrapped in the same ports. Messages are held back until every node named in
 ``readers`` (parameter, default "driveline_integrator,recorder") is matched, and go out once per
-batch of /clock messages (the integrator announces /clock ahead, see driveline_integrator).
+batch of /clock messages (the integrator announces /clock ahead, see driveline_integrator); the
+pause that gathers a batch is ``batch_pause_s`` (0 in realtime mode, so inputs are not delayed).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ class ClockDrivenSource(Node):
         self.scenario = load_node_scenario(self)
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
         self.received = 0
+        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)
         self.make: Callable[[int, int], Any] | None = None
         self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
         self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
@@ -45,4 +47,4 @@ class ClockDrivenSource(Node):
 
 def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:
     """Spin in batches until stopped; messages built in the /clock callback go out per batch."""
-    spin_batched(executor, stop, lambda: node.received, after=node.out.flush)
+    spin_batched(executor, stop, lambda: node.received, pause_s=node.batch_pause_s, after=node.out.flush)

@@ -21,6 +21,15 @@ in bursts, which saves a process wake-up per message on a small machine. ``looka
 the strict one-step-at-a-time exchange; a closed-loop TCU that answers /driveline/state k with
 its command for k+1 works with any lookahead, since step k+1 still waits for that command.
 
+Realtime mode (``mode`` = realtime, the HIL surrogate): step k starts at its absolute deadline
+t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``), /clock = t_k
+is published then, and the step uses the newest held input of each topic, whatever its step: an
+input older than step k-1 counts as late for that topic, a topic with nothing for 1 s of wall
+time is reported silent on /diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
+``cpu`` >= 0 pins the process; the log says when the OS refuses. Counters (real-time factor,
+overruns, dropped deadlines, late inputs per topic, jitter p50/p99/max) go to /diagnostics about
+once a second and into the summary.
+
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
 publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
 is sent into the void. At the end it writes a JSON summary (``summary`` parameter) with the step
@@ -30,17 +39,20 @@ count and the wall time of the stepping loop.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 from rclpy.node import Node
+from diagnostic_msgs.msg import DiagnosticStatus
 from rosgraph_msgs.msg import Clock
 
-from transmission_sim.model import Simulator, compile_model
+from transmission_sim.model import ModelError, Simulator, compile_model
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
+from transmission_sim.nodes.pacing import POLICIES, RealtimePacer
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
                                             run_node, spin_until)
@@ -58,6 +70,14 @@ class DrivelineIntegrator(Node):
         self.lookahead = max(1, int(self.declare_parameter("lookahead", 64).value))
         self.startup_timeout_s = float(self.declare_parameter("startup_timeout_s", 60.0).value)
         self.summary_path = str(self.declare_parameter("summary", "").value)
+        self.mode = str(self.declare_parameter("mode", "lockstep").value)
+        self.late_policy = str(self.declare_parameter("late_policy", "catch_up").value)
+        self.rt_priority = int(self.declare_parameter("rt_priority", 0).value)
+        self.cpu = int(self.declare_parameter("cpu", -1).value)
+        if self.mode not in ("lockstep", "realtime"):
+            raise ModelError(f"parameter 'mode': {self.mode!r} is neither 'lockstep' nor 'realtime'")
+        if self.late_policy not in POLICIES:
+            raise ModelError(f"parameter 'late_policy': {self.late_policy!r} is not one of {', '.join(POLICIES)}")
         run = self.scenario.run
         self.model = compile_model(self.scenario.model, contact=run.contact, sigma_1_m=run.sigma_1_m)
         self.sim = Simulator(self.model, exchange_step_s=run.exchange_step_s, substep_s=run.substep_s,
@@ -71,6 +91,7 @@ class DrivelineIntegrator(Node):
         self.excitation: dict[int, Any] = {}
         self.command: dict[int, Any] = {}
         self.housing_done = -1
+        self.arrival = {"/engine/excitation": 0.0, "/tcu/command": 0.0}  # monotonic time of the newest input
         self.input_wait_s = 0.0  # wall time spent waiting for inputs (s)
 
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
@@ -83,9 +104,11 @@ class DrivelineIntegrator(Node):
     # callbacks take one argument (EventsExecutor, rclpy 7.1.6)
     def _on_excitation(self, msg: Any) -> None:
         self.excitation[int(msg.step)] = msg
+        self.arrival["/engine/excitation"] = time.monotonic()
 
     def _on_command(self, msg: Any) -> None:
         self.command[int(msg.step)] = msg
+        self.arrival["/tcu/command"] = time.monotonic()
 
     def _on_housing(self, msg: Any) -> None:
         self.housing_done = max(self.housing_done, int(msg.step))
@@ -140,7 +163,24 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
             return
         raise LockstepTimeout("start-up: " + "; ".join(node.missing_peers())
                               + f" after {node.startup_timeout_s:g} s")
-    log.info(f"lockstep start: {node.n_steps} steps of {node.step_ns} ns")
+    log.info(f"{node.mode} start: {node.n_steps} steps of {node.step_ns} ns")
+    summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
+    if node.expect_housing and summary["steps"] == node.n_steps:
+        spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
+    summary.update(steps_planned=node.n_steps, mode=node.mode, input_wait_s=node.input_wait_s,
+                   interrupted=bool(stop.is_set))
+    if node.summary_path:
+        Path(node.summary_path).write_text(json.dumps(summary, indent=2) + "\n")
+    log.info(f"{node.mode} done: {json.dumps(summary)}")
+
+
+def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> None:
+    out = node.sim.step(convert.engine_input(ex_msg), convert.tcu_input(cmd_msg))
+    node.state_pub.publish(convert.driveline_state_msg(DrivelineState, k * node.step_ns, node.model, out))
+
+
+def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
+    """The lockstep exchange (module docstring); returns the summary counters."""
     t_start = time.monotonic()
     next_diag = t_start + 1.0
     first_step_s = 0.0  # wall time of step 0: mostly DDS matching of the sources with the recorder
@@ -157,16 +197,12 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     for k in range(node.n_steps):
         if stop.is_set:
             break
-        t_ns = k * node.step_ns
         node.wait_for(executor, k)
         if stop.is_set:
             break
         if announced - (k + 1) < (node.lookahead + 1) // 2:
             announce(k + 1 + node.lookahead)
-        ex = convert.engine_input(node.excitation.pop(k))
-        cmd = convert.tcu_input(node.command.pop(k))
-        out = node.sim.step(ex, cmd)
-        node.state_pub.publish(convert.driveline_state_msg(DrivelineState, t_ns, node.model, out))
+        _integrate(node, k, node.excitation.pop(k), node.command.pop(k))
         done = k + 1
         now = time.monotonic()
         if k == 0:
@@ -174,24 +210,93 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         if now >= next_diag:
             next_diag = now + 1.0
             wall = now - t_start
-            node.diag_pub.publish(diagnostic_array(t_ns, "driveline_integrator", "lockstep", {
+            node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", "lockstep", {
                 "steps": done, "sim_time_s": done * node.step_ns / convert.NS_PER_S,
                 "wall_time_s": round(wall, 3),
                 "real_time_factor": round(done * node.step_ns / convert.NS_PER_S / wall, 4)}))
-    if node.expect_housing and done == node.n_steps:
-        spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
     wall = time.monotonic() - t_start
-    summary = {"steps": done, "steps_planned": node.n_steps,
-               "sim_time_s": done * node.step_ns / convert.NS_PER_S, "wall_time_s": wall,
-               "real_time_factor": (done * node.step_ns / convert.NS_PER_S) / wall if wall > 0 else 0.0,
-               "first_step_wall_s": first_step_s,
-               "steady_real_time_factor": ((done - 1) * node.step_ns / convert.NS_PER_S) / (wall - first_step_s)
-               if done > 1 and wall > first_step_s else 0.0,
-               "input_wait_s": node.input_wait_s,
-               "interrupted": bool(stop.is_set)}
-    if node.summary_path:
-        Path(node.summary_path).write_text(json.dumps(summary, indent=2) + "\n")
-    log.info(f"lockstep done: {json.dumps(summary)}")
+    sim_s = done * node.step_ns / convert.NS_PER_S
+    return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
+            "real_time_factor": sim_s / wall if wall > 0 else 0.0, "first_step_wall_s": first_step_s,
+            "steady_real_time_factor": ((done - 1) * node.step_ns / convert.NS_PER_S) / (wall - first_step_s)
+            if done > 1 and wall > first_step_s else 0.0}
+
+
+def _request_realtime(node: DrivelineIntegrator) -> None:
+    """SCHED_FIFO and CPU pinning when asked for; say in the log what the OS refused."""
+    log = node.get_logger()
+    if node.cpu >= 0:
+        try:
+            os.sched_setaffinity(0, {node.cpu})
+            log.info(f"pinned to CPU {node.cpu}")
+        except OSError as err:
+            log.warning(f"CPU pinning to {node.cpu} refused by the OS: {err}")
+    if node.rt_priority > 0:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(node.rt_priority))
+            log.info(f"SCHED_FIFO priority {node.rt_priority}")
+        except (OSError, AttributeError) as err:
+            log.warning(f"real-time priority {node.rt_priority} refused by the OS: {err}; running at normal priority")
+    else:
+        log.info("real-time priority not requested (rt_priority = 0): normal scheduling")
+
+
+def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
+    """Wall-clock paced stepping with held inputs (module docstring); returns the summary counters."""
+    _request_realtime(node)
+    period_s = node.step_ns / convert.NS_PER_S
+    pacer = RealtimePacer(period_s, node.n_steps, node.late_policy)  # type: ignore[arg-type]
+    late = {"/engine/excitation": 0, "/tcu/command": 0}
+    silent: set[str] = set()
+    # step 0 is a handshake: its inputs are awaited as in lockstep, then the wall clock takes over
+    node.clock_pub.publish(Clock(clock=convert.stamp(0)))
+    node.wait_for(executor, 0)
+    if stop.is_set:
+        return {"steps": 0, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0}
+    held = {"/engine/excitation": node.excitation.pop(0), "/tcu/command": node.command.pop(0)}
+    pacer.start(time.monotonic())
+    next_diag = pacer.deadline(0) + 1.0
+    for k in range(node.n_steps):
+        while not stop.is_set and (remaining := pacer.deadline(k) - time.monotonic()) > 0:
+            executor.spin_once(timeout_sec=min(remaining, 0.0002))
+        if stop.is_set:
+            break
+        now = time.monotonic()
+        pacer.begin_step(k, now)
+        if k > 0:
+            node.clock_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+        for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
+            if queue:
+                newest = max(queue)
+                held[topic] = queue[newest]
+                queue.clear()
+            if int(held[topic].step) < k - 1:
+                late[topic] += 1
+            if now - node.arrival[topic] > 1.0:
+                silent.add(topic)
+            else:
+                silent.discard(topic)
+        _integrate(node, k, held["/engine/excitation"], held["/tcu/command"])
+        end = time.monotonic()
+        pacer.end_step(k, end)
+        if end >= next_diag:
+            next_diag = end + 1.0
+            ps = pacer.summary()
+            values = {"steps": ps.steps, "real_time_factor": round(ps.real_time_factor, 4),
+                      "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,
+                      "jitter_p50_ms": round(ps.jitter_p50_ms, 3), "jitter_p99_ms": round(ps.jitter_p99_ms, 3),
+                      "jitter_max_ms": round(ps.jitter_max_ms, 3)}
+            values.update({f"late_inputs {t}": n for t, n in late.items()})
+            level = DiagnosticStatus.WARN if silent else DiagnosticStatus.OK
+            message = ("silent: " + ", ".join(sorted(silent))) if silent else "realtime"
+            node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", message, values, level))
+    ps = pacer.summary()
+    steps = ps.steps
+    return {"steps": steps, "sim_time_s": steps * period_s, "wall_time_s": steps * period_s / ps.real_time_factor
+            if ps.real_time_factor > 0 else 0.0, "real_time_factor": ps.real_time_factor,
+            "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,
+            "jitter_p50_ms": ps.jitter_p50_ms, "jitter_p99_ms": ps.jitter_p99_ms, "jitter_max_ms": ps.jitter_max_ms,
+            "late_inputs": late, "late_policy": node.late_policy}
 
 
 def main(args: list[str] | None = None) -> None:

@@ -1,0 +1,55 @@
+"""Realtime pacing: deadlines, jitter, overruns and the two late-step policies, on a fake clock.
+
+Expected values are worked out by hand from the definitions in nodes/pacing.py.
+"""
+
+import pytest
+
+from transmission_sim.nodes.pacing import RealtimePacer
+
+
+def test_on_time_steps_have_no_jitter_and_real_time_factor_one():
+    p = RealtimePacer(period_s=0.001, n_steps=4)
+    p.start(10.0)
+    for k in range(4):
+        p.begin_step(k, 10.0 + k * 0.001)
+        p.end_step(k, 10.0 + k * 0.001 + 0.0004)   # 0.4 ms of work in a 1 ms period
+    s = p.summary()
+    assert (s.steps, s.overruns, s.dropped_deadlines) == (4, 0, 0)
+    assert s.jitter_max_ms == pytest.approx(0.0, abs=1e-9)
+    # 4 ms of sim time over the wall span from 10.0 to the end of the last step, 10.0034 s
+    assert s.real_time_factor == pytest.approx(0.004 / 0.0034)
+
+
+def test_catch_up_keeps_absolute_deadlines():
+    p = RealtimePacer(period_s=0.001, n_steps=3, policy="catch_up")
+    p.start(0.0)
+    p.begin_step(0, 0.0)
+    p.end_step(0, 0.0035)          # 3.5 ms: ends after deadlines 1, 2 and 3 -> one overrun
+    p.begin_step(1, 0.0035)        # 2.5 ms late
+    p.end_step(1, 0.0036)          # still after deadline 2 (2 ms) -> overrun
+    assert p.deadline(2) == pytest.approx(0.002)
+    p.begin_step(2, 0.0036)        # 1.6 ms late
+    p.end_step(2, 0.0037)          # after deadline 3 (3 ms) -> overrun
+    s = p.summary()
+    assert s.overruns == 3 and s.dropped_deadlines == 0
+    assert s.jitter_max_ms == pytest.approx(2.5)
+
+
+def test_drop_re_anchors_after_more_than_one_period_late():
+    p = RealtimePacer(period_s=0.001, n_steps=3, policy="drop")
+    p.start(0.0)
+    p.begin_step(0, 0.0)
+    p.end_step(0, 0.0035)
+    p.begin_step(1, 0.0035)        # 2.5 ms late: two whole periods missed -> dropped, 0.5 ms late left
+    assert p.dropped_deadlines == 2
+    assert p.deadline(1) == pytest.approx(0.003)
+    assert p.deadline(2) == pytest.approx(0.004)
+    p.end_step(1, 0.0036)          # before the new deadline 2 (4 ms): no overrun
+    s = p.summary()
+    assert s.overruns == 1 and s.jitter_max_ms == pytest.approx(0.5)
+
+
+def test_unknown_policy_is_refused():
+    with pytest.raises(ValueError, match="late-step policy"):
+        RealtimePacer(0.001, 1, policy="skip")  # type: ignore[arg-type]

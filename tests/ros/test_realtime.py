@@ -1,0 +1,35 @@
+"""Realtime mode: wall-clock pacing with held inputs, counters in the summary and on /diagnostics.
+
+A 4 ms exchange step keeps the five processes well within two cores, so the pacing itself is
+what is tested. Bounds from the definitions: a paced run can never be faster than real time
+(steps never start before their deadline, so sim/wall <= n/(n-1)), jitter is >= 0.
+"""
+
+import pytest
+
+from transmission_sim.bag import BagReader
+from transmission_sim.launcher import run_nodes
+from transmission_sim.model import load_scenario
+
+from .test_run import SCENARIO
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
+    overrides = {"run.duration_s": 2.0, "run.exchange_step_s": 0.004}
+    scenario = load_scenario(SCENARIO, overrides=overrides)
+    n = 500
+    summary = run_nodes(SCENARIO, scenario, overrides, tmp_path / "bag", realtime=True)
+    assert summary.steps == n
+    assert summary.message_counts["/driveline/state"] == n
+    assert 0.9 <= summary.real_time_factor <= n / (n - 1) + 1e-9
+    rt = summary.realtime
+    assert rt["late_policy"] == "catch_up"
+    assert 0.0 <= rt["jitter_p50_ms"] <= rt["jitter_p99_ms"] <= rt["jitter_max_ms"]
+    assert set(rt["late_inputs"]) == {"/engine/excitation", "/tcu/command"}
+    with BagReader(tmp_path / "bag") as reader:
+        keys = {kv.key for _, _, msg in reader.messages(["/diagnostics"]) for st in msg.status for kv in st.values}
+        steps = [m.step for _, _, m in reader.messages(["/driveline/state"])]
+    assert {"real_time_factor", "overruns", "jitter_p99_ms", "late_inputs /tcu/command"} <= keys
+    assert steps == list(range(n))

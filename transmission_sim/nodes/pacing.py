@@ -1,0 +1,81 @@
+"""Wall-clock pacing of the integrator in realtime mode (hardware-in-the-loop surrogate).
+
+Pure Python, no ROS: absolute deadlines on the monotonic clock, the late-step policy, and the
+counters reported on /diagnostics and in the run summary.
+
+Step k is due at ``t0 + k * period_s``. Jitter of step k = its actual start minus its deadline
+(>= 0 when the pacer waits correctly). A step *overruns* when it ends after the deadline of step
+k + 1. Policies for a late start:
+
+- ``catch_up`` (default): keep every absolute deadline; late steps run back to back until the
+  run is on schedule again, so the sim time never drifts from the wall clock for long.
+- ``drop``: when a step starts more than one period late, re-anchor the schedule at that start:
+  the missed deadlines are dropped (counted in ``dropped_deadlines``) and the sim time falls
+  behind the wall clock by that much for the rest of the run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+Policy = Literal["catch_up", "drop"]
+POLICIES = ("catch_up", "drop")
+
+
+@dataclass(frozen=True)
+class PacingSummary:
+    steps: int
+    real_time_factor: float  # sim time / wall time from the first deadline to the end of the last step
+    overruns: int
+    dropped_deadlines: int
+    jitter_p50_ms: float
+    jitter_p99_ms: float
+    jitter_max_ms: float
+
+
+class RealtimePacer:
+    """Deadlines and counters for ``n_steps`` steps of ``period_s`` under ``policy``."""
+
+    def __init__(self, period_s: float, n_steps: int, policy: Policy = "catch_up") -> None:
+        if policy not in POLICIES:
+            raise ValueError(f"late-step policy {policy!r}: expected one of {', '.join(POLICIES)}")
+        self.period_s = float(period_s)
+        self.policy = policy
+        self._jitter = np.zeros(max(n_steps, 1))
+        self._t0 = 0.0
+        self._first = 0.0
+        self._last_end = 0.0
+        self.steps = 0
+        self.overruns = 0
+        self.dropped_deadlines = 0
+
+    def start(self, now: float) -> None:
+        self._t0 = self._first = self._last_end = now
+
+    def deadline(self, k: int) -> float:
+        return self._t0 + k * self.period_s
+
+    def begin_step(self, k: int, now: float) -> None:
+        late = now - self.deadline(k)
+        if self.policy == "drop" and late > self.period_s:
+            missed = int(late // self.period_s)
+            self.dropped_deadlines += missed
+            self._t0 += missed * self.period_s
+            late = now - self.deadline(k)
+        self._jitter[k] = max(late, 0.0)
+
+    def end_step(self, k: int, now: float) -> None:
+        if now > self.deadline(k + 1):
+            self.overruns += 1
+        self.steps = k + 1
+        self._last_end = now
+
+    def summary(self) -> PacingSummary:
+        j = self._jitter[: self.steps] * 1e3
+        wall = self._last_end - self._first
+        p50, p99, jmax = (np.percentile(j, 50), np.percentile(j, 99), j.max()) if self.steps else (0.0, 0.0, 0.0)
+        return PacingSummary(self.steps, self.steps * self.period_s / wall if wall > 0 else 0.0, self.overruns,
+                             self.dropped_deadlines, float(p50), float(p99), float(jmax))
