@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import BenchResult, Row, jsonable, loadavg, machine_info, utc_now  # noqa: E402
 
-NAMES = ("kernel", "lsoda", "ros", "startup", "contact", "sweep")
+NAMES = ("kernel", "lsoda", "ros", "realtime", "startup", "contact", "sweep")
 
 
 def _runner(name: str, args: argparse.Namespace):
@@ -47,6 +47,10 @@ def _runner(name: str, args: argparse.Namespace):
         import bench_startup
 
         return lambda: bench_startup.run(args.quick)
+    if name == "realtime":
+        import bench_realtime
+
+        return lambda: bench_realtime.run(args.quick, args.domain_id)
     if name == "sweep":
         import bench_sweep
 
