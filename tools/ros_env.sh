@@ -12,7 +12,11 @@ export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export CMAKE_PREFIX_PATH="$venv${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
-export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$root/build/numba_cache}"
+# numba's cache=True keys a kernel on its own file only; the kernels inline force laws from
+# model/elements/*.py, so the cache directory is keyed on the whole model/ source: an edit
+# anywhere there gives a fresh cache instead of a stale compiled kernel.
+model_key=$(cat "$root"/transmission_sim/model/*.py "$root"/transmission_sim/model/elements/*.py 2>/dev/null | sha1sum | cut -c1-12)
+export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$root/build/numba_cache/$model_key}"
 if [ -f "$root/install/setup.sh" ]; then
   # colcon's setup scripts read unset variables; relax -u-like strictness only here
   COLCON_CURRENT_PREFIX="$root/install" . "$root/install/setup.sh"

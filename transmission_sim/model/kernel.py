@@ -23,8 +23,10 @@ old mode, the mode is switched, and the rest of the substep is integrated in the
 happens in sticking chatter of an exact clutch hysteresis). Two crossings inside one trial step
 (in and out again within one substep) are not detected.
 
-Numba cache caveat: ``cache=True`` keys the cache on this file only; after editing an element's
-force law in ``elements/*.py`` delete ``transmission_sim/model/__pycache__`` (numba does not
+Numba cache caveat: ``cache=True`` keys the cache on this file only. ``tools/ros_env.sh`` (and so
+every make target) points NUMBA_CACHE_DIR at a directory keyed on a hash of all of model/, so an
+edit of an element's force law gets a fresh cache; outside it, after editing ``elements/*.py``
+delete the cache directory (numba does not
 track that dependency).
 """
 
