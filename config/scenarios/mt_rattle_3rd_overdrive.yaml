@@ -12,9 +12,12 @@ run:
   exchange_step_s: 1.0e-3
   substep_s: 1.0e-5          # RK4: omega_max*h = 2*pi*7.6 kHz*1e-5 = 0.48, well inside stability
   output_rate_hz: 20000
-  contact: smoothed          # 004 eq. 14
-  # sigma_1 (1/m): the unloaded OD gear carries only T_D4/R_UO ~ 20 N, i.e. a static mesh
-  # deflection of ~3e-8 m; the smoothing must be much sharper: width 1/sigma = 1e-10 m and a
+  # contact: exact = 004 eq. 13 with the contact instants located inside the substep. At
+  # dt = 1e-5 it converges on the rattle indices, while the smoothed eq. 14 does not at any
+  # sigma_1 >= 1e9 (docs/benchmarks.md, contact table); smoothed needs dt <= 5e-6.
+  contact: exact
+  # sigma_1 (1/m), used with --set run.contact=smoothed: the unloaded OD gear carries only
+  # T_D4/R_UO ~ 20 N, a static mesh deflection of ~3e-8 m; width 1/sigma = 1e-10 m and a
   # spurious force k/(pi*sigma) ~ 0.02 N at the contact point (sigma = 1e8 would give ~2 N).
   sigma_1_m: 1.0e+10
   seed: 0

@@ -63,10 +63,15 @@ def live_run(tmp_path_factory):
 
 
 def test_topics(live_run):
-    r = _cli("topics", "--json", "--duration", "1.0")
-    assert r.returncode == 0, r.stderr
-    rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
-    state = rows["/driveline/state"]
+    # DDS discovery of a new participant is asynchronous (up to a few seconds here): ask again
+    # until the inspector has seen the integrator's publisher, within a bound.
+    for _ in range(5):
+        r = _cli("topics", "--json", "--duration", "1.0")
+        assert r.returncode == 0, r.stderr
+        rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
+        state = rows.get("/driveline/state", {})
+        if state.get("publishers") == 1 and state.get("subscribers", 0) >= 2:
+            break
     assert state["type"] == "transmission_sim_msgs/msg/DrivelineState"
     assert state["publishers"] == 1 and state["subscribers"] >= 2  # housing estimator, recorder
     assert state["rate_hz"] > 0
@@ -94,7 +99,7 @@ def test_echo_message_and_nested_field(live_run):
 
 
 def test_hz_clock(live_run):
-    r = _cli("hz", "/clock", "--duration", "2", "--json")
+    r = _cli("hz", "/clock", "--duration", "2", "--json", "--reliable")  # best effort may drop in /clock bursts
     assert r.returncode == 0, r.stderr
     stats = json.loads(r.stdout)
     assert 50.0 < stats["rate_hz"] < 20_000.0, stats  # lockstep: machine-paced, about 1 kHz here
