@@ -74,6 +74,11 @@ class RunSummary:
         return "\n".join(lines)
 
 
+def node_set(scenario: Any) -> tuple[str, ...]:
+    """The nodes to start, in order: no tcu_replay when the scenario names an external TCU."""
+    return tuple(n for n in NODE_ORDER if not (n == "tcu_replay" and scenario.tcu.kind == "external"))
+
+
 def _yaml_string(text: str) -> str:
     """A ROS parameter value that YAML reads back as exactly this string."""
     return "'" + text.replace("'", "''") + "'"
@@ -126,9 +131,10 @@ def peak_rss_mb(pid: int) -> float | None:
 
 
 def lockstep_started(integrator_log: Path) -> bool:
-    """True once the integrator has logged the start of the lockstep loop."""
+    """True once the integrator has logged the start of its stepping loop (lockstep or realtime)."""
     try:
-        return "lockstep start" in integrator_log.read_text(errors="replace")
+        text = integrator_log.read_text(errors="replace")
+        return "lockstep start" in text or "realtime start" in text
     except OSError:
         return False
 
@@ -181,7 +187,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     peaks: dict[str, float] = {}
     t_start = time.monotonic()
     try:
-        for name in NODE_ORDER:
+        for name in node_set(scenario):
             files[name] = open(logs / f"{name}.log", "wb")
             procs[name] = subprocess.Popen(
                 node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),

@@ -63,6 +63,9 @@ class TcuBagSchedule:
 
 def tcu_schedule(scenario: Any) -> Callable[[int, float], TcuInput]:
     """The function (step, time_s) -> TcuInput that feeds /tcu/command for ``scenario``."""
+    if scenario.tcu.kind == "external":
+        raise BagError(f"{scenario.source_path}: tcu.kind: external: no schedule to replay; "
+                       "the commands come from an external TCU over /tcu/command")
     if scenario.tcu.kind == "bag":
         schedule = TcuBagSchedule(scenario.tcu.path)
         return schedule.command_at

@@ -123,9 +123,11 @@ class TcuSchedule:
 
 @dataclass(frozen=True, eq=False)
 class TcuSettings:
-    """``tcu:`` - constant command, CSV schedule or bag replay (handled by the bag layer)."""
+    """``tcu:`` - constant command, CSV schedule, bag replay (handled by the bag layer), or
+    ``external``: a TCU outside this package publishes /tcu/command (HIL); ``command`` is then the
+    command held until its first message arrives (realtime mode)."""
 
-    kind: Literal["constant", "csv", "bag"]
+    kind: Literal["constant", "csv", "bag", "external"]
     command: TcuInput = field(default_factory=TcuInput)
     path: Path | None = None
     schedule: TcuSchedule | None = None
@@ -179,6 +181,10 @@ class Scenario:
         if self.tcu.kind == "bag":
             raise ModelError(
                 self.source_path, "tcu.kind", "bag replay is handled by the bag layer (transmission_sim.bag)"
+            )
+        if self.tcu.kind == "external":
+            raise ModelError(
+                self.source_path, "tcu.kind", "external: the commands come from an external TCU over /tcu/command"
             )
         sch = self.tcu.schedule
         assert sch is not None
@@ -409,7 +415,7 @@ def _command(c: Fields) -> TcuInput:
 
 
 def _tcu(t: Fields, scenario_path: Path) -> TcuSettings:
-    kind = t.choice("kind", ("constant", "csv", "bag"))
+    kind = t.choice("kind", ("constant", "csv", "bag", "external"))
     command = _command(t.sub("command", {}))
     path = None
     schedule = None

@@ -90,6 +90,7 @@ class DrivelineIntegrator(Node):
 
         self.excitation: dict[int, Any] = {}
         self.command: dict[int, Any] = {}
+        self.external_tcu = self.scenario.tcu.kind == "external"
         self.housing_done = -1
         self.arrival = {"/engine/excitation": 0.0, "/tcu/command": 0.0}  # monotonic time of the newest input
         self.input_wait_s = 0.0  # wall time spent waiting for inputs (s)
@@ -114,20 +115,29 @@ class DrivelineIntegrator(Node):
         self.housing_done = max(self.housing_done, int(msg.step))
 
     def missing_peers(self) -> list[str]:
-        """Peers (by node name) not yet matched on each topic, in words, for the start-up wait."""
-        clock_readers = ("engine_excitation", "tcu_replay") + (("recorder",) if self.expect_recorder else ())
+        """Peers (by node name) not yet matched on each topic, in words, for the start-up wait.
+
+        With an external TCU (``tcu.kind: external``) no tcu_replay is expected; in lockstep some
+        publisher on /tcu/command must exist (it answers /clock), in realtime none is needed:
+        the scenario's command is held until the TCU speaks.
+        """
+        clock_readers = ("engine_excitation",) + (() if self.external_tcu else ("tcu_replay",)) + (
+            ("recorder",) if self.expect_recorder else ())
         state_readers = (("housing_estimator",) if self.expect_housing else ()) + (
             ("recorder",) if self.expect_recorder else ())
         checks = [
             ("/engine/excitation", ("engine_excitation",), "publisher", self.ex_sub.get_publisher_count()),
-            ("/tcu/command", ("tcu_replay",), "publisher", self.cmd_sub.get_publisher_count()),
             ("/clock", clock_readers, "subscriber", self.clock_pub.get_subscription_count()),
             ("/driveline/state", state_readers, "subscriber", self.state_pub.get_subscription_count()),
         ]
+        if not self.external_tcu:
+            checks.append(("/tcu/command", ("tcu_replay",), "publisher", self.cmd_sub.get_publisher_count()))
         if self.expect_housing:
             checks.append(("/housing/acceleration", ("housing_estimator",), "publisher",
                            self.housing_sub.get_publisher_count()))
         missing = []
+        if self.external_tcu and self.mode == "lockstep" and self.cmd_sub.get_publisher_count() < 1:
+            missing.append("/tcu/command: no publisher (the external TCU must answer /clock in lockstep)")
         for topic, names, kind, matched in checks:
             for name in missing_endpoints(self, topic, names, kind, matched):
                 missing.append(f"{topic}: {kind} {name} missing")
@@ -250,6 +260,8 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     silent: set[str] = set()
     # step 0 is a handshake: its inputs are awaited as in lockstep, then the wall clock takes over
     node.clock_pub.publish(Clock(clock=convert.stamp(0)))
+    if node.external_tcu:  # hold the scenario's command until the external TCU speaks
+        node.command.setdefault(0, convert.tcu_command_msg(TcuCommand, 0, 0, node.scenario.tcu.command))
     node.wait_for(executor, 0)
     if stop.is_set:
         return {"steps": 0, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0}

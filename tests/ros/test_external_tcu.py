@@ -1,0 +1,56 @@
+"""External TCU (HIL): no replay node is started, the simulator runs on whatever arrives on
+/tcu/command, holds the last command, and reports the silence when the TCU dies."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from transmission_sim.bag import BagReader
+from transmission_sim.launcher import lockstep_started
+
+from .test_run import SCENARIO
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
+    out = tmp_path / "bag"
+    n = 3500  # 14 s at 4 ms
+    run = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(out),
+                            "--realtime", "--duration", "14", "--set", "run.exchange_step_s=0.004",
+                            "--set", "tcu.kind=external"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           env=dict(os.environ))
+    tcu = None
+    try:
+        log = tmp_path / "bag.logs" / "driveline_integrator.log"
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not lockstep_started(log) and run.poll() is None:
+            time.sleep(0.1)
+        assert lockstep_started(log), "the realtime run did not start"
+        assert not (tmp_path / "bag.logs" / "tcu_replay.log").exists()  # no replay node for an external TCU
+        # the "external TCU": a replay node started by hand, answering /clock with the same schedule
+        tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",
+                                "-p", f"scenario:={SCENARIO}", "-p", "overrides:='{\"run.exchange_step_s\": 0.004}'"],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=dict(os.environ))
+        time.sleep(7.0)  # start-up of the node (imports, discovery) is part of this
+        tcu.send_signal(signal.SIGKILL)
+        tcu.wait()
+        _, err = run.communicate(timeout=120)
+    finally:
+        for p in (tcu, run):
+            if p is not None and p.poll() is None:
+                p.kill()
+                p.wait()
+    assert run.returncode == 0, err.decode()
+    with BagReader(out) as reader:
+        assert reader.count("/driveline/state") == n  # kept stepping on the held command
+        commands = reader.count("/tcu/command")
+        diags = [(t, st.message, st.level) for _, t, msg in reader.messages(["/diagnostics"]) for st in msg.status]
+    assert 0 < commands < n
+    silent = [t for t, message, level in diags if "silent: /tcu/command" in message]
+    assert silent, diags
+    assert all(level == b"\x01" or level == 1 for t, message, level in diags if "silent" in message)  # WARN
