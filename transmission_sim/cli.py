@@ -99,7 +99,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
                             domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,
-                            late_policy=args.late_policy, rt_priority=args.rt_priority, cpu=args.cpu)
+                            late_policy=args.late_policy, rt_priority=args.rt_priority, cpu=args.cpu,
+                            foxglove_port=args.foxglove_port if args.foxglove else None)
     except RunError as err:
         print(f"transmission-sim: run failed: {err}", file=sys.stderr)
         return 1
@@ -165,6 +166,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="realtime: a late step catches up (keep absolute deadlines) or drops the missed deadlines")
     p.add_argument("--rt-priority", type=int, default=0, help="realtime: SCHED_FIFO priority of the integrator (0 = off)")
     p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
+    p.add_argument("--foxglove", action="store_true",
+                   help="also serve the topics to Foxglove (WebSocket on 127.0.0.1, see docs/live_inspection.md)")
+    p.add_argument("--foxglove-port", type=int, default=8765, help="port of the Foxglove WebSocket server (default 8765)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("simulate", help="same physics and bag format, no ROS")
     scenario_args(p, out=True)

@@ -150,11 +150,15 @@ def _tail(path: Path, lines: int = 6) -> str:
 def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
               domain_id: int | None = None, discovery: str = "localhost",
               kill_after_s: dict[str, float] | None = None, realtime: bool = False,
-              late_policy: str = "catch_up", rt_priority: int = 0, cpu: int = -1) -> RunSummary:
+              late_policy: str = "catch_up", rt_priority: int = 0, cpu: int = -1,
+              foxglove_port: int | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
     ``realtime`` paces the integrator on the wall clock (``late_policy``, ``rt_priority``, ``cpu``:
-    see nodes/driveline_integrator.py). ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
+    see nodes/driveline_integrator.py). ``foxglove_port`` starts the Foxglove bridge
+    (inspect/foxglove_bridge.py, WebSocket on 127.0.0.1) once the stepping has started, so it is
+    never taken for one of the lockstep peers; its exit is not a run failure, and it is stopped
+    first. ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
     lockstep started (the integrator's "lockstep start" log line), to test a node dying mid-run.
     """
     out = Path(out).absolute()
@@ -185,6 +189,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     failures: list[str] = []
     peaks: dict[str, float] = {}
+    bridge: subprocess.Popen[bytes] | None = None  # the Foxglove bridge, when asked for
     t_start = time.monotonic()
     try:
         for name in node_set(scenario):
@@ -204,8 +209,14 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                 rss = peak_rss_mb(p.pid) if p.poll() is None else None
                 if rss is not None:
                     peaks[name] = max(peaks.get(name, 0.0), rss)
-            if killed and started_at is None and lockstep_started(logs / f"{INTEGRATOR}.log"):
+            if (killed or foxglove_port is not None) and started_at is None \
+                    and lockstep_started(logs / f"{INTEGRATOR}.log"):
                 started_at = now
+                if foxglove_port is not None:
+                    files["foxglove_bridge"] = open(logs / "foxglove_bridge.log", "wb")
+                    bridge = subprocess.Popen(
+                        [sys.executable, "-m", "transmission_sim.inspect.foxglove_bridge", "--port", str(foxglove_port)],
+                        stdout=files["foxglove_bridge"], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
             for name, after in list(killed.items()):
                 if started_at is not None and now - started_at >= after and procs[name].poll() is None:
                     procs[name].kill()
@@ -224,6 +235,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                 if "recorder" in dead or now - finished_at > scenario.run.lockstep_timeout_s + 10.0:
                     break
     finally:
+        if bridge is not None and bridge.poll() is None:
+            bridge.send_signal(signal.SIGINT)
+            _wait_proc(bridge, 10.0)
         for name in reversed(NODE_ORDER):
             p = procs.get(name)
             if p is not None and p.poll() is None and name != "recorder":
