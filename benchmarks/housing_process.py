@@ -1,6 +1,6 @@
 """Cost of HousingEstimator.process per exchange step (not a test; run it directly).
 
-    python tests/housing/bench_process.py [samples_per_step] [taps]
+    tools/ros_env.sh python benchmarks/housing_process.py [samples_per_step] [taps]
 
 Shipped FRF set (3 meshes x 3 channels), 20 kHz; warms up first, reports the best of 7 repeats.
 """
