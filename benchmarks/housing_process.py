@@ -13,11 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from transmission_sim.model.housing import HousingEstimator, load_frf_set  # noqa: E402
 
-SHIPPED = Path(__file__).resolve().parents[2] / "config" / "frf" / "synthetic_mt_housing.yaml"
+SHIPPED = Path(__file__).resolve().parents[1] / "config" / "frf" / "synthetic_mt_housing.yaml"
 
 
 def main() -> None:
