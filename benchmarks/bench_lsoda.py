@@ -62,7 +62,8 @@ def _rhs_check(ref, cm, sim, ex) -> float:
 
 
 def _kernel_run(substep_s: float, n_steps: int, repeats: int):
-    scn, cm, sim, ex, cmd = setup(DEFAULT_SCENARIO, substep_s=substep_s)
+    # the plain-Python reference implements the smoothed forms (004 eq. 12, 14): compare like with like
+    scn, cm, sim, ex, cmd = setup(DEFAULT_SCENARIO, contact="smoothed", substep_s=substep_s)
     init = scn.initial_state(cm)
     best = float("inf")
     outs = []

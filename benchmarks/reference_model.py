@@ -24,7 +24,7 @@ equations of the element modules (transmission_sim/model/elements/*.py):
 - drag (004 eq. 22): ``-c omega`` on its body; relative drag (004 eq. 23): ``t = c (omega_a - omega_b)``,
   tau_a = -t, tau_b = +t; load_torque / viscous_load: ``-(T_L + c omega)``.
 
-The scenario's ``run.sigma_1_m`` overrides every mesh (as ``compile_model(..., sigma_1_m=...)``).
+The scenario's ``run.sigma_1_m`` overrides every mesh (as ``compile_model(..., sigma_1_m=...)``); its ``run.contact`` is ignored: this reference is the smoothed form, and the lsoda benchmark compiles the kernel smoothed too.
 Only the smoothed forms are implemented (LSODA has no event location for the exact forms here).
 """
 
@@ -151,16 +151,12 @@ def load_reference(scenario_yaml: str | Path) -> ReferenceModel:
     names = [b["name"] for b in model["bodies"]]
     idx = {nm: i for i, nm in enumerate(names)}
     inertia = [float(b["inertia_kg_m2"]) for b in model["bodies"]]
-    run = scn.get("run", {})
-    if run.get("contact", "smoothed") != "smoothed":
-        raise ValueError("reference model: only the smoothed forms are implemented")
+    run = scn.get("run", {})  # run.contact is ignored: this reference is the smoothed form (eq. 12, 14)
     sigma_run = run.get("sigma_1_m")
     clutches, shafts, meshes, mesh_names, drags, reldrags, loads = [], [], [], [], [], [], []
     for c in model["couplings"]:
         kind = c["type"]
         if kind == "clutch_damper":
-            if c.get("form", "smoothed") != "smoothed":
-                raise ValueError("reference model: clutch form must be smoothed")
             clutches.append((idx[c["body_a"]], idx[c["body_b"]], float(c["stage1_stiffness_nm_rad"]),
                              float(c["stage2_stiffness_nm_rad"]), float(c["transition_angle_rad"]),
                              float(c.get("hysteresis1_nm", 0.0)), float(c.get("hysteresis2_nm", 0.0)),
