@@ -130,11 +130,12 @@ def peak_rss_mb(pid: int) -> float | None:
     return None
 
 
-def lockstep_started(integrator_log: Path) -> bool:
-    """True once the integrator has logged the start of its stepping loop (lockstep or realtime)."""
+def stepping_started(integrator_log: Path) -> bool:
+    """True once the integrator has logged its first step (lockstep) or the start of its pacing
+    (realtime), i.e. once every peer has matched and messages flow."""
     try:
         text = integrator_log.read_text(errors="replace")
-        return "lockstep start" in text or "realtime start" in text
+        return "first step done" in text or "pacing starts" in text
     except OSError:
         return False
 
@@ -159,7 +160,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     (inspect/foxglove_bridge.py, WebSocket on 127.0.0.1) once the stepping has started, so it is
     never taken for one of the lockstep peers; its exit is not a run failure, and it is stopped
     first. ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
-    lockstep started (the integrator's "lockstep start" log line), to test a node dying mid-run.
+    stepping started (the integrator's first-step log line), to test a node dying mid-run.
     """
     out = Path(out).absolute()
     logs = out.with_name(out.name + ".logs")
@@ -210,7 +211,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                 if rss is not None:
                     peaks[name] = max(peaks.get(name, 0.0), rss)
             if (killed or foxglove_port is not None) and started_at is None \
-                    and lockstep_started(logs / f"{INTEGRATOR}.log"):
+                    and stepping_started(logs / f"{INTEGRATOR}.log"):
                 started_at = now
                 if foxglove_port is not None:
                     files["foxglove_bridge"] = open(logs / "foxglove_bridge.log", "wb")

@@ -1,9 +1,8 @@
 """Live inspection against a running simulation: topics, echo, hz, diag, and the Foxglove bridge.
 
 One ROS run of the default scenario runs in the background for the whole module (the session's
-ROS_DOMAIN_ID, loopback discovery: tests/conftest.py). The inspectors join only once the
-integrator has logged "lockstep start": the lockstep start-up check counts matched readers, and
-an inspector that joined earlier would count as one (docs/live_inspection.md). The run gets 60 s
+ROS_DOMAIN_ID, loopback discovery: tests/conftest.py). The inspectors join once the
+integrator has done its first step, so that there is traffic to see. The run gets 60 s
 of sim time so it is still stepping when the last test ends; it is stopped with SIGINT.
 """
 
@@ -20,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from transmission_sim.bag import TOPICS, message_definition, typestore
+from transmission_sim.launcher import stepping_started
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -42,7 +42,7 @@ def live_run(tmp_path_factory):
     integrator_log = out.with_name(out.name + ".logs") / "driveline_integrator.log"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
-        if integrator_log.exists() and "lockstep start" in integrator_log.read_text(errors="replace"):
+        if stepping_started(integrator_log):
             break
         time.sleep(0.2)
     else:

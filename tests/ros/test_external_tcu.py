@@ -10,7 +10,7 @@ import time
 import pytest
 
 from transmission_sim.bag import BagReader
-from transmission_sim.launcher import lockstep_started
+from transmission_sim.launcher import stepping_started
 
 from .test_run import SCENARIO
 
@@ -28,9 +28,9 @@ def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
     try:
         log = tmp_path / "bag.logs" / "driveline_integrator.log"
         deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not lockstep_started(log) and run.poll() is None:
+        while time.monotonic() < deadline and not stepping_started(log) and run.poll() is None:
             time.sleep(0.1)
-        assert lockstep_started(log), "the realtime run did not start"
+        assert stepping_started(log), "the realtime run did not start"
         assert not (tmp_path / "bag.logs" / "tcu_replay.log").exists()  # no replay node for an external TCU
         # the "external TCU": a replay node started by hand, answering /clock with the same schedule
         tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from transmission_sim.bag import BagReader
-from transmission_sim.launcher import RunError, lockstep_started, run_nodes
+from transmission_sim.launcher import RunError, stepping_started, run_nodes
 from transmission_sim.model import load_scenario
 from transmission_sim.simulate import simulate
 
@@ -97,9 +97,9 @@ def test_sigint_to_run_finalizes_the_bag(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     log = tmp_path / "bag.logs" / "driveline_integrator.log"
     deadline = time.monotonic() + 120  # a cold numba cache makes the first start-up slow
-    while time.monotonic() < deadline and not lockstep_started(log):
+    while time.monotonic() < deadline and not stepping_started(log):
         time.sleep(0.2)
-    assert lockstep_started(log), "the run did not start stepping"
+    assert stepping_started(log), "the run did not start stepping"
     time.sleep(2.0)  # let it record some steps
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)

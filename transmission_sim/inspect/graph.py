@@ -10,9 +10,8 @@ BEST_EFFORT by default, VOLATILE, keep last ``depth``: a RELIABLE writer matches
 reader, and a best-effort reader never asks the simulator for retransmissions, so a slow
 inspector cannot load the lockstep chain. ``reliable=True`` asks for every sample instead.
 
-Caveat (lockstep start-up): the simulator's start-up check counts matched readers, so an
-inspector subscribed *before* the run starts stepping counts as one of them. Start inspectors
-once the run is stepping (see docs/live_inspection.md).
+The simulator's start-up check names its peers (graph node name and DDS match), so an inspector
+may join at any time without being taken for the recorder (docs/live_inspection.md).
 """
 
 from __future__ import annotations

@@ -217,6 +217,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         now = time.monotonic()
         if k == 0:
             first_step_s = now - t_start
+            node.get_logger().info(f"first step done after {first_step_s:.3f} s")
         if now >= next_diag:
             next_diag = now + 1.0
             wall = now - t_start
@@ -266,6 +267,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     if stop.is_set:
         return {"steps": 0, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0}
     held = {"/engine/excitation": node.excitation.pop(0), "/tcu/command": node.command.pop(0)}
+    node.get_logger().info("first step inputs held; pacing starts")
     pacer.start(time.monotonic())
     next_diag = pacer.deadline(0) + 1.0
     for k in range(node.n_steps):
