@@ -272,7 +272,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     next_diag = pacer.deadline(0) + 1.0
     for k in range(node.n_steps):
         while not stop.is_set and (remaining := pacer.deadline(k) - time.monotonic()) > 0:
-            executor.spin_once(timeout_sec=min(remaining, 0.0002))
+            executor.spin_once(timeout_sec=remaining)  # returns early for each input event
         if stop.is_set:
             break
         now = time.monotonic()
