@@ -19,9 +19,9 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
     out = tmp_path / "bag"
-    n = 3500  # 14 s at 4 ms
+    n = 5000  # 20 s at 4 ms: room for a slow start-up of the external TCU
     run = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(out),
-                            "--realtime", "--duration", "14", "--set", "run.exchange_step_s=0.004",
+                            "--realtime", "--duration", "20", "--set", "run.exchange_step_s=0.004",
                             "--set", "tcu.kind=external"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            env=dict(os.environ))
     tcu = None
@@ -33,10 +33,16 @@ def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
         assert stepping_started(log), "the realtime run did not start"
         assert not (tmp_path / "bag.logs" / "tcu_replay.log").exists()  # no replay node for an external TCU
         # the "external TCU": a replay node started by hand, answering /clock with the same schedule
-        tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",
-                                "-p", f"scenario:={SCENARIO}", "-p", "overrides:='{\"run.exchange_step_s\": 0.004}'"],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=dict(os.environ))
-        time.sleep(7.0)  # start-up of the node (imports, discovery) is part of this
+        tcu_log = tmp_path / "tcu.log"
+        with open(tcu_log, "wb") as sink:
+            tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",
+                                    "-p", f"scenario:={SCENARIO}", "-p", "overrides:='{\"run.exchange_step_s\": 0.004}'"],
+                                   stdout=sink, stderr=subprocess.STDOUT, env=dict(os.environ))
+        deadline = time.monotonic() + 60  # start-up (imports, discovery) under load
+        while time.monotonic() < deadline and b"readers matched" not in tcu_log.read_bytes():
+            time.sleep(0.1)
+        assert b"readers matched" in tcu_log.read_bytes(), "the external TCU never matched its readers"
+        time.sleep(2.0)  # it publishes for 2 s
         tcu.send_signal(signal.SIGKILL)
         tcu.wait()
         _, err = run.communicate(timeout=120)

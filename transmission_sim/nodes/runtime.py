@@ -104,6 +104,8 @@ class HeldPublisher:
         if not self._ready:
             self._ready = not missing_endpoints(self.node, self.pub.topic_name, self.readers, "subscriber",
                                                 self.pub.get_subscription_count())
+            if self._ready:
+                self.node.get_logger().info(f"{self.pub.topic_name}: readers matched ({', '.join(self.readers)})")
         return self._ready
 
     def publish(self, msg: Any) -> None:
