@@ -38,11 +38,11 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from transmission_sim.model import compile_model, load_scenario
+    from transmission_sim.model import compile_scenario, load_scenario
     from transmission_sim.model.housing import HousingEstimator, load_frf_set
 
     scenario = load_scenario(args.scenario, overrides=_overrides(args))
-    model = compile_model(scenario.model, contact=scenario.run.contact, sigma_1_m=scenario.run.sigma_1_m)
+    model = compile_scenario(scenario)
     frf = load_frf_set(scenario.housing.frf)
     HousingEstimator(frf, model.mesh_names, 1.0 / scenario.run.output_rate_hz)  # checks inputs and band
     print(f"{args.scenario}: ok ({len(model.body_names)} bodies, {len(model.coupling_names)} couplings, "

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from transmission_sim.bag import BagReader
 from transmission_sim.simulate import run_metadata
 
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "driveline_integrator")
@@ -113,10 +114,9 @@ def node_command(name: str, scenario: Path, overrides: dict[str, Any], extra: di
 
 
 def _bag_counts(bag: Path) -> dict[str, int]:
-    import yaml
-
-    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return {t["topic_metadata"]["name"]: int(t["message_count"]) for t in meta["topics_with_message_count"]}
+    """Messages per topic of a finalized bag (its metadata.yaml)."""
+    with BagReader(bag) as reader:
+        return {topic: count for topic, (_, count) in reader.topics().items()}
 
 
 def peak_rss_mb(pid: int) -> float | None:

@@ -15,15 +15,17 @@ against this one value by value. Ctrl-C finalizes the bag with the steps done so
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from transmission_sim.analysis.series import SKIP_KEY
 from transmission_sim.bag import TOPICS, BagWriter, builders
 from transmission_sim.bag.tcu_replay import tcu_schedule
-from transmission_sim.model import Simulator, compile_model
+from transmission_sim.model import build_simulator, compile_scenario
 from transmission_sim.model.housing import HousingEstimator, load_frf_set
 
 NS_PER_S = 1_000_000_000
@@ -44,10 +46,6 @@ class SimulateSummary:
 
 def run_metadata(scenario: Any, overrides: dict[str, Any] | None = None) -> dict[str, str]:
     """``custom_data`` written into metadata.yaml of every bag: what made it, how to index it."""
-    import json
-
-    from transmission_sim.analysis.series import SKIP_KEY
-
     return {
         "transmission_sim.scenario": str(scenario.name),
         "transmission_sim.scenario_path": str(scenario.source_path),
@@ -60,11 +58,8 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
              overrides: dict[str, Any] | None = None) -> SimulateSummary:
     """Run ``scenario`` offline into the bag directory ``out`` (must not exist)."""
     run = scenario.run
-    model = compile_model(scenario.model, contact=run.contact, sigma_1_m=run.sigma_1_m)
-    sim = Simulator(model, exchange_step_s=run.exchange_step_s, substep_s=run.substep_s,
-                    output_rate_hz=run.output_rate_hz, engine_body=scenario.engine.body)
-    sim.warm_up()
-    sim.reset(scenario.initial_state(model))
+    model = compile_scenario(scenario)
+    sim = build_simulator(scenario, model)
     command_at = tcu_schedule(scenario)
     frf = load_frf_set(scenario.housing.frf)
     sample_period_s = 1.0 / run.output_rate_hz

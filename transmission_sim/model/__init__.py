@@ -13,6 +13,7 @@ from .errors import ModelError
 from .modal import Modes, modal_analysis
 from .scenario import load_scenario
 from .schema import load_model
+from .setup import build_simulator, compile_scenario
 from .signals import EngineInput, StepOutput, TcuInput
 from .simulator import Simulator
 
@@ -24,7 +25,9 @@ __all__ = [
     "Simulator",
     "StepOutput",
     "TcuInput",
+    "build_simulator",
     "compile_model",
+    "compile_scenario",
     "load_model",
     "load_scenario",
     "modal_analysis",

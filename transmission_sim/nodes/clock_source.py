@@ -25,7 +25,6 @@ class ClockDrivenSource(Node):
 
     def __init__(self, name: str, topic: str, msg_type: type, stop: StopFlag) -> None:
         super().__init__(name)
-        self.stop = stop
         self.scenario = load_node_scenario(self)
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
         self.received = 0

@@ -102,8 +102,7 @@ def driveline_state_msg(cls: type, time_ns: int, cm: CompiledModel, out: StepOut
 
 def mesh_forces(msg: Any) -> np.ndarray:
     """Batched mesh forces of a DrivelineState as an array [sample, mesh] (N)."""
-    n = len(msg.mesh_names)
-    return np.asarray(msg.mesh_force_n, dtype=np.float64).reshape(-1, n) if n else np.zeros((int(msg.samples_per_step), 0))
+    return np.asarray(msg.mesh_force_n, dtype=np.float64).reshape(int(msg.samples_per_step), len(msg.mesh_names))
 
 
 def housing_acceleration_msg(cls: type, step: int, time_ns: int, sample_period_s: float,

@@ -46,10 +46,10 @@ from pathlib import Path
 from typing import Any
 
 from rclpy.node import Node
-from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
 
-from transmission_sim.model import ModelError, Simulator, compile_model
+from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
 from transmission_sim.nodes.pacing import POLICIES, RealtimePacer
@@ -79,11 +79,8 @@ class DrivelineIntegrator(Node):
         if self.late_policy not in POLICIES:
             raise ModelError(f"parameter 'late_policy': {self.late_policy!r} is not one of {', '.join(POLICIES)}")
         run = self.scenario.run
-        self.model = compile_model(self.scenario.model, contact=run.contact, sigma_1_m=run.sigma_1_m)
-        self.sim = Simulator(self.model, exchange_step_s=run.exchange_step_s, substep_s=run.substep_s,
-                             output_rate_hz=run.output_rate_hz, engine_body=self.scenario.engine.body)
-        self.sim.warm_up()
-        self.sim.reset(self.scenario.initial_state(self.model))
+        self.model = compile_scenario(self.scenario)
+        self.sim = build_simulator(self.scenario, self.model)
         self.step_ns = int(round(run.exchange_step_s * convert.NS_PER_S))
         self.n_steps = int(round(run.duration_s / run.exchange_step_s))
         self.timeout_s = float(run.lockstep_timeout_s)
@@ -97,7 +94,7 @@ class DrivelineIntegrator(Node):
 
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
         self.state_pub = self.create_publisher(DrivelineState, "/driveline/state", STEP_QOS)
-        self.diag_pub = self.create_publisher(type(diagnostic_array(0, "", "", {})), "/diagnostics", DIAGNOSTICS_QOS)
+        self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
         self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS)
         self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS)
         self.housing_sub = self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing, STEP_QOS)

@@ -15,7 +15,7 @@ from typing import Any
 
 from rclpy.node import Node
 
-from transmission_sim.model import compile_model
+from transmission_sim.model import compile_scenario
 from transmission_sim.model.housing import HousingEstimator, load_frf_set
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
@@ -28,7 +28,7 @@ class HousingEstimatorNode(Node):
     def __init__(self, stop: StopFlag) -> None:
         super().__init__("housing_estimator")
         scenario = load_node_scenario(self)
-        model = compile_model(scenario.model, contact=scenario.run.contact, sigma_1_m=scenario.run.sigma_1_m)
+        model = compile_scenario(scenario)
         self.frf = load_frf_set(scenario.housing.frf)
         self.sample_period_s = 1.0 / scenario.run.output_rate_hz
         self.estimator = HousingEstimator(self.frf, model.mesh_names, self.sample_period_s)

@@ -62,7 +62,6 @@ def cdr_step(data: bytes) -> int:
 class Recorder(Node):
     def __init__(self, stop: StopFlag) -> None:
         super().__init__("recorder")
-        self.stop = stop
         path = str(self.declare_parameter("bag", "").value)
         self.final_step = int(self.declare_parameter("final_step", -1).value)
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)

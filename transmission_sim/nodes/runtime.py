@@ -13,6 +13,7 @@ import json
 import signal
 import sys
 import threading
+import time
 import traceback
 from collections.abc import Callable
 from typing import Any
@@ -127,8 +128,6 @@ def readers_parameter(node: Node) -> tuple[str, ...]:
 def spin_until(executor: Any, stop: StopFlag, done: Callable[[], bool], timeout_s: float,
                poll_s: float = 0.05) -> bool:
     """Spin until ``done()`` or the stop flag or ``timeout_s`` (monotonic); True when done."""
-    import time
-
     deadline = time.monotonic() + timeout_s
     while not done():
         if stop.is_set:
@@ -147,8 +146,6 @@ def spin_batched(executor: Any, stop: StopFlag, counter: Callable[[], int], paus
     messages) and call ``after()``. One wake-up per batch instead of one per message: the nodes
     share two cores, and each process wake-up costs more than handling a message.
     """
-    import time
-
     while not stop.is_set and not done():
         executor.spin_once(timeout_sec=0.05)
         time.sleep(pause_s)
