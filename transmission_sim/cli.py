@@ -39,7 +39,7 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 def cmd_validate(args: argparse.Namespace) -> int:
     from transmission_sim.model import compile_scenario, load_scenario
-    from transmission_sim.model.housing import HousingEstimator, load_frf_set
+    from transmission_sim.model.setup import build_housing
 
     scenario = load_scenario(args.scenario, overrides=_overrides(args))
     model = compile_scenario(scenario)
@@ -47,11 +47,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
         from transmission_sim.control.loop import controller_from_scenario
 
         controller_from_scenario(scenario, model)  # checks the controller's parameters against the model
-    frf_name = "none"
-    if scenario.housing.frf is not None:
-        frf = load_frf_set(scenario.housing.frf)
-        HousingEstimator(frf, model.mesh_names, 1.0 / scenario.run.output_rate_hz)  # checks inputs and band
-        frf_name = frf.name
+    housing = build_housing(scenario, model)  # checks the FRF inputs against meshes and bearings, and the band
+    frf_name = "none" if housing is None else housing.frf.name
     print(f"{args.scenario}: ok ({len(model.body_names)} bodies, {len(model.coupling_names)} couplings, "
           f"{len(model.mesh_names)} meshes, {scenario.run.duration_s:g} s, FRF set {frf_name})")
     return 0

@@ -7,7 +7,8 @@ Order inside exchange step k (identical to the lockstep ROS run)::
     command[k]    = tcu_schedule(scenario)(k, t_k)          (tcu_replay node), or with
                     tcu.kind controller: controller.command(k, out[k - 1])   (tcu_controller node)
     out = Simulator.step(excitation[k], command[k])         (driveline_integrator node)
-    housing[k]    = HousingEstimator.process(out.mesh_force_n)   (housing_estimator node)
+    bearings[k]   = step_bearing_forces(out)                   (driveline_integrator node, with a geometry)
+    housing[k]    = HousingChannel.process(out.mesh_force_n, bearings[k])   (housing_estimator node)
 
 Every message is written with log time t_k into a rosbag2 MCAP bag through ``bag.BagWriter``, so
 ``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
@@ -28,9 +29,9 @@ from transmission_sim.bag import TOPICS, BagWriter, builders
 from transmission_sim.bag.tcu_replay import tcu_schedule
 from transmission_sim.control import closed_loop_tcu
 from transmission_sim.model import build_simulator, compile_scenario
+from transmission_sim.model.setup import build_housing
 from transmission_sim.model.actuation import Actuation
 from transmission_sim.model.bearings import bearing_map_of, step_bearing_forces
-from transmission_sim.model.housing import HousingEstimator, load_frf_set
 
 NS_PER_S = 1_000_000_000
 
@@ -68,8 +69,7 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
     loop = closed_loop_tcu(scenario, model)  # tcu.kind controller: command k from the output of step k - 1
     command_at = tcu_schedule(scenario) if loop is None else loop.command_at
     sample_period_s = 1.0 / run.output_rate_hz
-    frf = load_frf_set(scenario.housing.frf) if scenario.housing.frf is not None else None
-    housing = HousingEstimator(frf, model.mesh_names, sample_period_s) if frf is not None else None
+    housing = build_housing(scenario, model)  # None without housing.frf
     step_ns = int(round(run.exchange_step_s * NS_PER_S))
     n_steps = int(round(run.duration_s / run.exchange_step_s))
     bmap = bearing_map_of(model)  # bearing reactions (000 eq. 2-3) when the model has a geometry
@@ -109,14 +109,16 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                     model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
                     out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
                     out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n))
+                forces = None
                 if bmap is not None:
                     forces = step_bearing_forces(bmap, model.coupling_names, out_k)
                     writer.write_message("/driveline/bearing_forces", t_ns, builders.bearing_forces_msg(
                         k, t_ns, out_k.sample_period_s, forces.shape[0], bmap.bearing_names, forces))
                 if housing is not None:
-                    acc = housing.process(out_k.mesh_force_n)
+                    acc = housing.process(out_k.mesh_force_n, forces)
                     writer.write_message("/housing/acceleration", t_ns, builders.housing_acceleration_msg(
-                        k, t_ns, sample_period_s, acc.shape[0], tuple(housing.output_names), acc, frf.name))
+                        k, t_ns, sample_period_s, acc.shape[0], tuple(housing.estimator.output_names), acc,
+                        housing.frf.name))
                 done = k + 1
                 if progress is not None:
                     progress(done, n_steps)

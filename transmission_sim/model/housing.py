@@ -60,8 +60,15 @@ frequency ``f_r (1 + zeta_r) < 1 / (2 dt)``, else :class:`HousingError`. ``0 < z
 
     a_o[n] = sum_i sum_{k=0}^{taps-1} h[k, o, i] F_i[n - k]          F_i[m] = 0 for m < 0
 
-:class:`HousingEstimator` does it per exchange-step batch (direct convolution against its own
-history); :func:`housing_acceleration` does it offline for a whole record (FFT, same numbers).
+:class:`HousingEstimator` does it per exchange-step batch (streaming, partitioned overlap-save,
+``model/convolution.py``); :func:`housing_acceleration` does it offline for a whole record (one
+FFT, the same numbers to round-off).
+
+**Force inputs.** An FRF input names either a gear mesh of the model (its line-of-action force
+``mesh_force_n``; the vertical slice of seed 004) or one housing-frame component of a bearing
+reaction, ``<bearing>_x``, ``<bearing>_y``, ``<bearing>_z`` (000's method: ``/driveline/bearing_forces``
+from the shaft statics of ``model/bearings.py``, forces on the housing). :func:`force_input_names`
+lists both kinds for a model and :func:`force_columns` stacks the arrays in that order.
 
 FRF set file (YAML)
 -------------------
@@ -70,7 +77,7 @@ FRF set file (YAML)
     name: synthetic_mt_housing           # "synthetic..." = not measured (HousingAcceleration.msg)
     description: SYNTHETIC, NOT MEASURED ...
     source: free text                    # optional
-    inputs: [headset, gear_3rd, gear_unloaded]   # force inputs = gear-mesh names of the model
+    inputs: [headset, gear_3rd, gear_unloaded]   # force inputs: gear meshes or <bearing>_x|y|z
     outputs: [p1_x, p1_y, p1_z]                   # acceleration channels (m/s^2)
     paths:                                        # exactly one per (input, output) pair
       - input: headset
@@ -92,7 +99,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
-from numpy.lib.stride_tricks import as_strided
+
+from .convolution import PartitionedConvolver
 
 if TYPE_CHECKING:
     from .frf_io import FrfTable
@@ -100,11 +108,14 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_TAPS",
     "causal_fir",
+    "AXES",
     "FrfPath",
     "FrfSet",
     "HousingError",
     "HousingEstimator",
     "HousingMode",
+    "force_columns",
+    "force_input_names",
     "frf_set_from_mapping",
     "housing_acceleration",
     "impulse_responses",
@@ -123,7 +134,6 @@ DECAY_LIMIT = 1.0e-3
 """Largest modal envelope ``exp(-zeta w_r t)`` allowed at the start of the taper (-)."""
 
 _MEMORY = "<memory>"
-_CHUNK = 32  # windows per BLAS call in HousingEstimator.process (scratch = _CHUNK * taps * n_in floats)
 
 
 class HousingError(Exception):
@@ -512,20 +522,50 @@ def _check_taps(file: str, taps: int) -> int:
     return int(taps)
 
 
-def _input_columns(frf_set: FrfSet, input_names: Sequence[str]) -> np.ndarray:
+AXES = ("x", "y", "z")
+"""Housing-frame axes of a bearing force input name ``<bearing>_<axis>`` (BearingForces.msg order)."""
+
+
+def force_input_names(mesh_names: Sequence[str], bearing_names: Sequence[str] = ()) -> tuple[str, ...]:
+    """Names of the force columns an FRF set may read: the gear meshes (line-of-action force,
+    ``mesh_force_n``), then each bearing's housing-frame components ``<bearing>_x``, ``_y``, ``_z``
+    (``/driveline/bearing_forces``, 000 eq. 2-3). :func:`force_columns` stacks the arrays in this order."""
+    return tuple(mesh_names) + tuple(f"{b}_{a}" for b in bearing_names for a in AXES)
+
+
+def force_columns(mesh_force_n: np.ndarray, bearing_force_n: np.ndarray | None = None) -> np.ndarray:
+    """(samples, n_mesh + 3 n_bearing) force array in :func:`force_input_names` order.
+
+    Args:
+        mesh_force_n: (samples, n_mesh) line-of-action mesh forces (N).
+        bearing_force_n: (samples, n_bearing, 3) bearing forces on the housing (N), or None for a
+            model without geometry (no bearing columns).
+    """
+    mesh = np.asarray(mesh_force_n, dtype=float)
+    if bearing_force_n is None:
+        return mesh
+    b = np.asarray(bearing_force_n, dtype=float)
+    return np.hstack([mesh, b.reshape(b.shape[0], -1)])
+
+
+def _input_columns(frf_set: FrfSet | FrfTable, input_names: Sequence[str]) -> np.ndarray:
     """Column of each FRF input in the force array; an FRF input the model lacks is an error."""
     names = tuple(input_names)
     for j, n in enumerate(names):
         if n in names[:j]:
-            raise HousingError(frf_set.file, "input_names", f"duplicate mesh name {n!r}")
+            raise HousingError(frf_set.file, "input_names", f"duplicate force input name {n!r}")
+    bearings = sorted({n[:-2] for n in names if n[-2:] in ("_x", "_y", "_z")})
     cols = []
     for j, n in enumerate(frf_set.inputs):
         if n not in names:
-            raise HousingError(
-                frf_set.file,
-                f"inputs[{j}]",
-                f"input {n!r} is not a gear mesh of the model (meshes: {', '.join(names) or 'none'})",
-            )
+            if n[-2:] in ("_x", "_y", "_z"):
+                what = (f"bearing {n[:-2]!r} (component {n[-1]}) is not a bearing of the model "
+                        f"(bearings: {', '.join(bearings) or 'none: the model has no geometry'})")
+            else:
+                meshes = [m for m in names if m[-2:] not in ("_x", "_y", "_z")]
+                what = (f"input {n!r} is neither a gear mesh nor a bearing component <bearing>_x|y|z of the "
+                        f"model (meshes: {', '.join(meshes) or 'none'}; bearings: {', '.join(bearings) or 'none'})")
+            raise HousingError(frf_set.file, f"inputs[{j}]", what)
         cols.append(names.index(n))
     return np.asarray(cols, dtype=np.intp)
 
@@ -536,41 +576,36 @@ def _input_columns(frf_set: FrfSet, input_names: Sequence[str]) -> np.ndarray:
 
 
 class HousingEstimator:
-    """Streaming MISO housing-acceleration estimator: mesh-force batches in, acceleration batches out.
+    """Streaming MISO housing-acceleration estimator: force batches in, acceleration batches out.
 
     Input: ``forces`` (samples, len(input_names)) in N, columns in ``input_names`` order (the
-    model's mesh order, ``mesh_force_n`` reshaped). Columns of meshes that are not FRF inputs are
-    ignored. Output: acceleration (samples, len(frf_set.outputs)) in m/s^2.
+    names of :func:`force_input_names`: the model's meshes, then ``<bearing>_x/_y/_z``). Columns
+    that are not FRF inputs are ignored. Output: acceleration (samples, len(frf_set.outputs)) in m/s^2.
 
-    State: the last ``taps - 1`` force samples of every FRF input (zero after construction or
-    :meth:`reset`). Update per call (``B`` samples, any B >= 0)::
-
-        buffer = [history (taps-1) | forces (B)]          time-major, contiguous
-        a[b, o] = sum_{k, i} h[k, o, i] buffer[taps-1 + b - k, i]     (direct convolution)
-        history = last taps-1 rows of buffer
-
-    Streaming over batches of any sizes gives the same numbers as :func:`housing_acceleration` on
-    the concatenated record. Cost: ``B * taps * n_inputs * n_outputs`` multiply-adds per call (the
-    overlapping windows are copied, up to 32 at a time, into a fixed scratch so that one BLAS gemm
-    reads the kernel once; about 60 us for B = 20, 3 x 3 paths, 2048 taps). No allocation except
-    the returned array (pass ``out`` to avoid that) and a history re-allocation when a batch is
-    longer than any before.
+    The convolution (000 eq. 4 and 6) is :class:`~transmission_sim.model.convolution.PartitionedConvolver`
+    (non-uniformly partitioned overlap-save with a direct head): batches of any size, zero history
+    after construction or :meth:`reset`, and streaming over batches of any sizes gives the numbers
+    of :func:`housing_acceleration` on the concatenated record (relative ~1e-15). Cost for 48 inputs
+    x 3 outputs, 8,192 taps, 20 samples per call: ~0.16 ms (``make bench``, ``housing``).
     """
 
     def __init__(
         self,
-        frf_set: FrfSet,
+        frf_set: FrfSet | FrfTable,
         input_names: Sequence[str],
         sample_period_s: float,
         taps: int = DEFAULT_TAPS,
+        block_samples: int = 20,
     ) -> None:
-        """Compute the impulse responses and allocate the history.
+        """Compute the impulse responses and the partitioned kernel spectra.
 
         Args:
-            frf_set: validated FRF set.
-            input_names: names of the force columns (the model's ``mesh_names``).
+            frf_set: validated FRF set (modal or tabulated).
+            input_names: names of the force columns (:func:`force_input_names`).
             sample_period_s: period of the force samples (s), = the acceleration sample period.
             taps: impulse-response length (samples).
+            block_samples: the usual batch length (samples per exchange step); sets the first
+                partition. Any batch length works.
 
         Raises:
             HousingError: an FRF input is not in ``input_names`` (names the file and the input),
@@ -580,42 +615,28 @@ class HousingEstimator:
         self.input_names: tuple[str, ...] = tuple(input_names)
         self.output_names: tuple[str, ...] = frf_set.outputs
         self._cols = _input_columns(frf_set, self.input_names)
-        self._identity = bool(np.array_equal(self._cols, np.arange(len(self.input_names))))
         self.sample_period_s = float(sample_period_s)
         self.impulse_response = impulse_responses(frf_set, sample_period_s, taps)  # (taps, n_out, n_in)
         self.taps = self.impulse_response.shape[0]
-        n_in = len(frf_set.inputs)
-        self._n_in = n_in
-        # Row-major kernel for one window: window[k', i] = F_i[n - (taps-1) + k'] meets h[taps-1-k'].
-        flipped = self.impulse_response[::-1].transpose(0, 2, 1)  # (taps, n_in, n_out)
-        self._kernel = np.ascontiguousarray(flipped.reshape(self.taps * n_in, len(self.output_names)))
-        self._scratch = np.empty((_CHUNK, self.taps * n_in))  # contiguous copy of <= _CHUNK windows
-        self._capacity = 0
-        self._buffer = np.zeros((0, n_in))
-        self._windows = self._buffer
-        self._grow(64)
+        if int(block_samples) < 1:
+            raise HousingError(frf_set.file, "block_samples", f"must be >= 1, got {block_samples}")
+        self._conv = PartitionedConvolver(self.impulse_response, first_block=int(block_samples))
+        self._selected = np.zeros((0, len(self._cols)))
 
-    def _grow(self, capacity: int) -> None:
-        old = self._buffer[: self.taps - 1] if self._capacity else np.zeros((self.taps - 1, self._n_in))
-        buffer = np.zeros((self.taps - 1 + capacity, self._n_in))
-        buffer[: self.taps - 1] = old
-        self._buffer = buffer
-        self._capacity = capacity
-        flat = buffer.reshape(-1)
-        # windows[b] = buffer[b : b + taps].ravel(): overlapping rows, a strided view, no copy.
-        self._windows = as_strided(
-            flat, shape=(capacity, self.taps * self._n_in), strides=(self._n_in * 8, 8), writeable=False
-        )
+    @property
+    def used_inputs(self) -> tuple[str, ...]:
+        """The names of ``input_names`` the FRF set reads, in FRF input order."""
+        return tuple(self.input_names[c] for c in self._cols)
 
     def reset(self) -> None:
         """Forget the force history (as after construction)."""
-        self._buffer[:] = 0.0
+        self._conv.reset()
 
     def process(self, forces: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Housing acceleration for the next batch of force samples.
 
         Args:
-            forces: (samples, len(input_names)) mesh forces (N), finite.
+            forces: (samples, len(input_names)) forces (N), finite.
             out: optional C-contiguous float64 array (samples, n_outputs) to write into.
 
         Returns:
@@ -628,32 +649,21 @@ class HousingEstimator:
         if f.ndim != 2 or f.shape[1] != len(self.input_names):
             expected = f"(samples, {len(self.input_names)})"
             raise HousingError(self.frf_set.file, "forces", f"expected shape {expected}, got {f.shape}")
-        if not np.isfinite(f).all():
-            raise HousingError(self.frf_set.file, "forces", "non-finite mesh force")
         n = f.shape[0]
+        if self._selected.shape[0] < n:
+            self._selected = np.empty((max(n, 2 * self._selected.shape[0]), len(self._cols)))
+        sel = self._selected[:n]
+        np.take(f, self._cols, axis=1, out=sel)
+        if not np.isfinite(sel).all():
+            bad = self.used_inputs[int(np.nonzero(~np.isfinite(sel).all(axis=0))[0][0])]
+            raise HousingError(self.frf_set.file, "forces", f"non-finite force on input {bad!r}")
         if out is None:
             out = np.empty((n, len(self.output_names)))
         elif out.shape != (expected := (n, len(self.output_names))) or out.dtype != np.float64 or not (
             out.flags.c_contiguous
         ):
             raise HousingError(self.frf_set.file, "out", f"expected a C-contiguous float64 array {expected}")
-        if n == 0:
-            return out
-        if n > self._capacity:
-            self._grow(max(n, 2 * self._capacity))
-        h1 = self.taps - 1
-        new = self._buffer[h1 : h1 + n]
-        if self._identity:
-            new[...] = f
-        else:
-            np.take(f, self._cols, axis=1, out=new)
-        for start in range(0, n, _CHUNK):  # copy <= _CHUNK windows, then one BLAS gemm
-            stop = min(n, start + _CHUNK)
-            w = self._scratch[: stop - start]
-            np.copyto(w, self._windows[start:stop])
-            np.dot(w, self._kernel, out=out[start:stop])
-        self._buffer[:h1] = self._buffer[n : n + h1]
-        return out
+        return self._conv.process(sel, out)
 
 
 def housing_acceleration(

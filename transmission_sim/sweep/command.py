@@ -52,6 +52,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask scheduler instead")
     p.add_argument("--duration", type=float, help="override run.duration_s of every point (s)")
     p.add_argument("--retry-failed", action="store_true", help="rerun points whose stored result failed")
+    p.add_argument("--metrics", help="comma-separated: rattle (default), clunk (000 clunk indices per shift "
+                                     "window; needs housing.frf)")
 
 
 def plan_from_args(args: argparse.Namespace) -> SweepPlan:
@@ -69,13 +71,16 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
         fixed = dict(plan.fixed)
         axes = list(plan.axes)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
-        scenario, name = plan.scenario, plan.name
+        scenario, name, metrics = plan.scenario, plan.name, plan.metrics
     else:
         if not args.scenario:
             raise SweepError("give a SCENARIO (or --study FILE)")
         scenario, name = Path(args.scenario), ""
         fixed, axes = {}, []
         mode, samples, seed = "grid", 0, None
+        metrics = ("rattle",)
+    if args.metrics:
+        metrics = tuple(m.strip() for m in args.metrics.split(",") if m.strip())
     for a in axes_from_cli(params):
         # a single-valued --set is a fixed override (on top of a study: it replaces the study's)
         if len(a.spec.values) == 1 and not a.linked:
@@ -103,7 +108,7 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
         raise SweepError("no parameter to sweep: give a --set PATH=VALUES with more than one value")
     return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
                      mode=mode, samples=samples,  # type: ignore[arg-type]
-                     seed=seed, fixed=fixed, name=name)
+                     seed=seed, fixed=fixed, name=name, metrics=metrics)
 
 
 def run(args: argparse.Namespace) -> int:

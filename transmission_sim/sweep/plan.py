@@ -26,6 +26,7 @@ Study file (YAML; ``scenario`` relative to the study file)::
     samples: 16                 # samples mode only
     seed: 0                     # samples mode; default: the scenario's run.seed
     duration_s: 1.5             # optional: run.duration_s
+    metrics: [rattle]           # optional: rattle (default) and/or clunk (000 per shift window)
     set: {indices.skip_s: 1.0}  # optional fixed overrides
     parameters:
       - path: model.couplings.drag_unloaded.coefficient_nms_rad
@@ -58,6 +59,8 @@ __all__ = [
 ]
 
 Mode = Literal["grid", "samples"]
+METRIC_KINDS = ("rattle", "clunk")
+"""Metric groups a point can report (``SweepPlan.metrics``; worker.run_point)."""
 
 
 @dataclass(frozen=True)
@@ -124,6 +127,8 @@ class SweepPlan:
         seed: Latin-hypercube seed (samples mode).
         fixed: Overrides applied to every point.
         name: Study name ("" for a command-line sweep).
+        metrics: What each point reports: ``rattle`` (rattle indices and losses per mesh) and/or
+            ``clunk`` (000 clunk indices per shift-event window, from the housing acceleration).
     """
 
     scenario: Path
@@ -133,6 +138,7 @@ class SweepPlan:
     seed: int = 0
     fixed: dict[str, Any] = field(default_factory=dict)
     name: str = ""
+    metrics: tuple[str, ...] = ("rattle",)
 
     def __post_init__(self) -> None:
         if not self.axes:
@@ -144,6 +150,9 @@ class SweepPlan:
         clash = sorted(set(paths) & set(self.fixed))
         if clash:
             raise SweepError(f"parameter {clash[0]!r} is both swept and fixed")
+        bad = [m for m in self.metrics if m not in METRIC_KINDS]
+        if bad or not self.metrics:
+            raise SweepError(f"metrics: expected one or more of {', '.join(METRIC_KINDS)}, got {list(self.metrics)}")
         if self.mode not in ("grid", "samples"):
             raise SweepError(f"mode must be grid or samples, got {self.mode!r}")
         if self.mode == "samples" and self.samples < 1:
@@ -229,7 +238,8 @@ class SweepPlan:
         return {"name": self.name, "scenario": str(self.scenario), "mode": self.mode,
                 "samples": self.samples if self.mode == "samples" else None,
                 "seed": self.seed if self.mode == "samples" else None,
-                "fixed_overrides": dict(self.fixed), "parameters": [a.to_dict() for a in self.axes]}
+                "fixed_overrides": dict(self.fixed), "parameters": [a.to_dict() for a in self.axes],
+                "metric_kinds": list(self.metrics)}
 
 
 def _split_assignment(item: str, flag: str) -> tuple[str, str]:
@@ -289,7 +299,8 @@ def load_study(path: Path | str) -> SweepPlan:
         raise SweepError(f"{path}: not valid YAML: {err}") from err
     if not isinstance(raw, dict):
         raise SweepError(f"{path}: expected a mapping")
-    known = {"name", "description", "scenario", "mode", "samples", "seed", "duration_s", "set", "parameters"}
+    known = {"name", "description", "scenario", "mode", "samples", "seed", "duration_s", "set", "parameters",
+             "metrics"}
     unknown = sorted(set(raw) - known)
     if unknown:
         raise SweepError(f"{path}: {unknown[0]}: unknown key (keys: {', '.join(sorted(known))})")
@@ -325,12 +336,15 @@ def load_study(path: Path | str) -> SweepPlan:
             linked.append((str(lp), lspec.values))
         axes.append(Axis(p["path"], spec, tuple(linked)))
     mode = raw.get("mode", "grid")
+    metrics = raw.get("metrics", ["rattle"])
+    if not isinstance(metrics, list) or not all(isinstance(m, str) for m in metrics):
+        raise SweepError(f"{path}: metrics: expected a list of {', '.join(METRIC_KINDS)}")
     samples = int(raw.get("samples", 0) or 0)
     seed = raw.get("seed")
     try:
         return SweepPlan(scenario=scenario, axes=tuple(axes), mode=mode, samples=samples,
                          seed=int(seed) if seed is not None else scenario_seed(scenario, fixed),
-                         fixed=fixed, name=str(raw.get("name", path.stem)))
+                         fixed=fixed, name=str(raw.get("name", path.stem)), metrics=tuple(metrics))
     except SweepError as err:
         raise SweepError(f"{path}: {err}") from err
 

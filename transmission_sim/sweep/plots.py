@@ -5,7 +5,10 @@
   parameters with contour lines on top (3 x 3 points or more), log axes for ``log:`` ranges and a
   log colour scale when the metric spans more than two decades;
 - samples mode: the points as a line over one parameter, or as coloured markers over two;
-- more than two varied parameters: no plot (the tables hold the results).
+- more than two varied parameters: no plot (the tables hold the results);
+- ``clunk`` metrics, one varied parameter, grid: per magnitude channel (``<point>_mag``) one grouped
+  bar chart of the peak-to-peak housing acceleration per shift-event window (gear engagements and
+  cross-shifts on the x axis, one bar per parameter value: 000 Figures 21 / 22).
 
 Axes with a single value are fixed and do not count. Figures have the report size
 (:data:`transmission_sim.report.figures.FIGURE_PIXELS`).
@@ -26,7 +29,10 @@ import numpy as np  # noqa: E402
 from transmission_sim.report.figures import DPI, new_figure  # noqa: E402
 from transmission_sim.sweep.plan import Axis, SweepPlan  # noqa: E402
 
-__all__ = ["METRIC_LABELS", "plot_metrics", "plotted_metrics"]
+__all__ = ["CLUNK_PLOT_KINDS", "METRIC_LABELS", "clunk_windows", "plot_metrics", "plotted_metrics"]
+
+CLUNK_PLOT_KINDS = ("gear_engagement", "cross_shift")
+"""Window kinds drawn in the clunk comparison (000 Figure 21 / 22: the gear-engaging phases)."""
 
 METRIC_LABELS = {
     "overall_rattle_index_sqrt_w": ("overall rattle index RI_overall", "W^0.5"),
@@ -107,6 +113,52 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     ax.set_xlabel(_axis_label(axis))
     ax.set_ylabel(f"{title} ({unit})")
     ax.set_title(f"{title} over {axis.path}{_linked_note([axis])}", fontsize=10)
+    ax.grid(True, axis="y", alpha=0.3)
+    return fig
+
+
+def clunk_windows(rows: Sequence[dict[str, Any]], channel: str) -> list[str]:
+    """Window labels (``<kind>:<element>[#n]``) of the plotted kinds that have ``channel`` p2p metrics."""
+    out: list[str] = []
+    suffix = f".{channel}.peak_to_peak_m_s2"
+    for r in rows:
+        for k in r["metrics"]:
+            if k.startswith("clunk.") and k.endswith(suffix):
+                w = k[len("clunk."): -len(suffix)]
+                if w.split(":", 1)[0] in CLUNK_PLOT_KINDS and w not in out:
+                    out.append(w)
+    return out
+
+
+def _clunk_channels(rows: Sequence[dict[str, Any]]) -> list[str]:
+    chans: list[str] = []
+    for r in rows:
+        for k in r["metrics"]:
+            if k.startswith("clunk.") and k.endswith("_mag.peak_to_peak_m_s2"):
+                c = k[: -len(".peak_to_peak_m_s2")].rsplit(".", 1)[-1]
+                if c not in chans:
+                    chans.append(c)
+    return chans
+
+
+def _clunk_bars(axis: Axis, j: int, rows: Sequence[dict[str, Any]], channel: str) -> Any:
+    """Grouped bars: x = shift-event window, one bar per value of ``axis`` (000 Figure 21 / 22)."""
+    windows = clunk_windows(rows, channel)
+    fig, ax = new_figure()
+    n = len(axis.spec.values)
+    width = 0.8 / max(n, 1)
+    x = np.arange(len(windows))
+    for i, v in enumerate(axis.spec.values):
+        vals = np.full(len(windows), math.nan)
+        for r in rows:
+            if r["coords"][j] == i:
+                vals = np.array([_value(r, f"clunk.{w}.{channel}.peak_to_peak_m_s2") for w in windows])
+        ax.bar(x - 0.4 + (i + 0.5) * width, np.nan_to_num(vals, nan=0.0), width, label=_fmt(v))
+    ax.set_xticks(x, [w.replace(":", "\n", 1) for w in windows], fontsize=7)
+    ax.set_xlabel("shift-event window (kind, element)")
+    ax.set_ylabel(f"peak-to-peak |a| at {channel[:-4]} (m/s^2)")
+    ax.set_title(f"clunk: peak-to-peak housing acceleration per shift event, by {axis.path}", fontsize=10)
+    ax.legend(title=axis.path.rsplit(".", 1)[-1], fontsize=7, title_fontsize=7)
     ax.grid(True, axis="y", alpha=0.3)
     return fig
 
@@ -205,4 +257,10 @@ def plot_metrics(plan: SweepPlan, rows: Sequence[dict[str, Any]], out_dir: Path)
         path = out_dir / _file(key)
         fig.savefig(path, dpi=DPI, format="png")
         files.append(path)
+    if plan.mode == "grid" and len(varied) == 1:
+        for channel in _clunk_channels(rows):
+            if clunk_windows(rows, channel):
+                path = out_dir / _file(f"clunk_peak_to_peak_{channel}")
+                _clunk_bars(varied[0][1], varied[0][0], rows, channel).savefig(path, dpi=DPI, format="png")
+                files.append(path)
     return files, ""

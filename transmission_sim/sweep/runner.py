@@ -163,27 +163,32 @@ def _check_sweep_json(out: Path, plan: SweepPlan) -> None:
         if old_scn and old_scn != str(plan.scenario.resolve()):
             raise SweepError(f"{out}: this sweep directory belongs to scenario {old_scn}, not "
                              f"{plan.scenario.resolve()}; choose another --out")
+        old_metrics = old.get("metric_kinds", ["rattle"])
+        if old_metrics != list(plan.metrics):
+            raise SweepError(f"{out}: this sweep directory holds metrics {', '.join(old_metrics)}, not "
+                             f"{', '.join(plan.metrics)}; choose another --out")
     doc = {**plan.to_dict(), "scenario_resolved": str(plan.scenario.resolve())}
     atomic_write_text(path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
 
 
-Task = tuple[Point, str]
+Task = tuple[Point, str]  # the point and its bag directory
 OnResult = Callable[[Point, dict[str, Any]], None]
 
 
-def _run_inline(scenario: str, tasks: Sequence[Task], on_result: OnResult) -> None:
+def _run_inline(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], on_result: OnResult) -> None:
     for point, bag in tasks:
-        on_result(point, run_point(scenario, point.overrides, bag))
+        on_result(point, run_point(scenario, point.overrides, bag, metrics))
 
 
-def _run_pool(scenario: str, tasks: Sequence[Task], workers: int, on_result: OnResult) -> None:
+def _run_pool(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], workers: int,
+              on_result: OnResult) -> None:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
     ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                              initializer=init_worker)
-    futures = {ex.submit(run_point, scenario, p.overrides, bag): p for p, bag in tasks}
+    futures = {ex.submit(run_point, scenario, p.overrides, bag, metrics): p for p, bag in tasks}
     try:
         for fut in as_completed(futures):
             try:
@@ -214,13 +219,14 @@ def _connect_dask(address: str) -> Any:
         raise SweepError(f"--scheduler {address}: cannot connect: {err}") from err
 
 
-def _run_dask(scenario: str, tasks: Sequence[Task], client: Any, on_result: OnResult) -> None:
+def _run_dask(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], client: Any,
+              on_result: OnResult) -> None:
     from distributed import as_completed
 
     run = uuid.uuid4().hex[:8]
     futures = {}
     for p, bag in tasks:
-        f = client.submit(run_point, scenario, p.overrides, bag,
+        f = client.submit(run_point, scenario, p.overrides, bag, metrics,
                           key=f"sweep-point-{p.id}-{run}", pure=False)
         futures[f] = p
     try:
@@ -324,11 +330,11 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         if tasks:
             scen = str(scenario.resolve())
             if client is not None:
-                _run_dask(scen, tasks, client, on_result)
+                _run_dask(scen, tasks, plan.metrics, client, on_result)
             elif n_workers == 0:
-                _run_inline(scen, tasks, on_result)
+                _run_inline(scen, tasks, plan.metrics, on_result)
             else:
-                _run_pool(scen, tasks, int(used), on_result)
+                _run_pool(scen, tasks, plan.metrics, int(used), on_result)
     except KeyboardInterrupt:
         interrupted = True
     finally:

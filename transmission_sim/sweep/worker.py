@@ -1,7 +1,8 @@
 """The work of one sweep point, run in a worker process (process pool or Dask worker).
 
 :func:`run_point` = ``load_scenario(scenario, overrides)`` -> ``simulate(scenario, bag_dir)`` ->
-``indices_from_bag(bag_dir)`` (skip = the point's ``indices.skip_s``) -> :func:`metrics_of`.
+``indices_from_bag(bag_dir)`` (skip = the point's ``indices.skip_s``) -> :func:`metrics_of`, and
+with the ``clunk`` metrics ``clunk_from_bag(bag_dir, the point's model)`` -> :func:`clunk_metrics_of`.
 It never raises for a bad point: it returns ``{"status": "failed", "error": "<Type>: <message>"}``
 and the sweep goes on. A run cut short by Ctrl-C inside the worker returns
 ``{"status": "interrupted"}``, which the sweep does not record (the point stays pending).
@@ -21,11 +22,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["METRIC_FIELDS", "init_worker", "metrics_of", "run_point"]
+__all__ = ["CLUNK_FIELDS", "METRIC_FIELDS", "clunk_metrics_of", "init_worker", "metrics_of", "run_point"]
 
 METRIC_FIELDS = ("rattle_index_w", "impact_count", "impact_condition", "rel_acceleration_ptp_m_s2",
                  "power_loss_w")
 """Per-mesh fields of MeshIndices kept as sweep metrics, as ``<mesh>.<field>``."""
+
+CLUNK_FIELDS = ("peak_to_peak_m_s2", "rms_m_s2")
+"""Per-window, per-channel fields of ClunkRow kept as sweep metrics (``clunk.<window>.<channel>.<field>``)."""
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
 
@@ -60,13 +64,36 @@ def metrics_of(table: Any) -> dict[str, Any]:
     return out
 
 
-def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str) -> dict[str, Any]:
+def clunk_metrics_of(table: Any) -> dict[str, Any]:
+    """Sweep metrics of a :class:`~transmission_sim.analysis.clunk.ClunkTable` (NaN -> None).
+
+    Key ``clunk.<kind>:<element>.<channel>.<field>`` per window, channel (``p1_x`` ..., ``p1_mag``)
+    and :data:`CLUNK_FIELDS`; the n-th window (n >= 2, in time order) of the same kind and element
+    gets ``#n`` after the element, so the same shift has the same key in every point of a sweep.
+    """
+    out: dict[str, Any] = {}
+    seen: dict[str, int] = {}
+    window_of: dict[tuple[str, str, float], str] = {}
+    for row in table.rows:
+        w = (row.kind, row.element, row.start_s)
+        if w not in window_of:
+            base = f"{row.kind}:{row.element}" if row.element else row.kind
+            seen[base] = seen.get(base, 0) + 1
+            window_of[w] = base if seen[base] == 1 else f"{base}#{seen[base]}"
+        for f in CLUNK_FIELDS:
+            out[f"clunk.{window_of[w]}.{row.channel}.{f}"] = _finite(float(getattr(row, f)))
+    return out
+
+
+def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
+              metrics: tuple[str, ...] = ("rattle",)) -> dict[str, Any]:
     """Simulate one point into ``bag_dir`` and return its metrics (module docstring).
 
     Args:
         scenario_path: Scenario YAML (absolute, so the worker's cwd does not matter).
         overrides: The point's dotted-path overrides.
         bag_dir: Bag directory of the point; a leftover of an interrupted run is removed first.
+        metrics: ``rattle`` and/or ``clunk`` (``SweepPlan.metrics``).
 
     Returns:
         ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "worker": "host:pid"}`` or
@@ -89,8 +116,14 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str) -> di
         summary = simulate(scenario, bag, overrides=overrides)
         if summary.interrupted:
             return {"status": "interrupted", "wall_time_s": time.monotonic() - t0, **info}
-        table = indices_from_bag(bag)
-        return {"status": "ok", "metrics": metrics_of(table), "wall_time_s": time.monotonic() - t0, **info}
+        values: dict[str, Any] = {}
+        if "rattle" in metrics:
+            values.update(metrics_of(indices_from_bag(bag)))
+        if "clunk" in metrics:
+            from transmission_sim.analysis.clunk import clunk_from_bag
+
+            values.update(clunk_metrics_of(clunk_from_bag(bag, scenario.model)))
+        return {"status": "ok", "metrics": values, "wall_time_s": time.monotonic() - t0, **info}
     except Exception as err:  # a bad point is a result, not a crash of the sweep
         return {"status": "failed", "error": f"{type(err).__name__}: {err}",
                 "wall_time_s": time.monotonic() - t0, **info}
