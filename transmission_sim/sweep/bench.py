@@ -12,6 +12,17 @@ The pool start-up (spawn, imports, numba cache load) is part of the measured tim
 user: about 2 s per pool (spawn, imports, numba cache), against about 0.65 s per 1.5 s point, so
 few points cannot reach the floor (8 points: 1.70x, 16 points: 1.83x on 2 free cores). Prints one
 JSON object.
+
+The speed-up splits into two factors, both reported::
+
+    speedup = utilisation * workers * (cpu_per_point_1 / cpu_per_point_n)
+
+- ``utilisation`` = sum of the points' CPU time / (workers x compute time): how well the sweep
+  keeps its workers busy (pool start-up, the parent's bookkeeping, the last point alone);
+- ``cpu_per_point_1 / cpu_per_point_n``: how much slower one point runs when the other core is
+  busy too. This is the machine's, not the sweep's: on the 2-vCPU development VM two independent
+  ``simulate`` processes each take 10-40 % more CPU time than one alone (shared host core
+  resources), which caps the speed-up below 2 whatever the sweep does.
 """
 
 from __future__ import annotations
@@ -51,11 +62,15 @@ def throughput(points: int = 16, duration_s: float = 1.5, workers: int = 2,
             res = run_sweep(plan, Path(tmp) / f"w{n}", workers=n, progress=None)
             if res.ok != points:
                 raise RuntimeError(f"bench sweep on {n} worker(s): {res.failed} failed points")
+            cpu = [json.loads(p.read_text())["cpu_time_s"] for p in (Path(tmp) / f"w{n}" / "points").glob("*/timing.json")]
             out[f"workers_{n}"] = {"compute_time_s": res.compute_time_s,
                                    "points_per_s": points / res.compute_time_s,
+                                   "cpu_per_point_s": sum(cpu) / len(cpu),
+                                   "utilisation": sum(cpu) / (n * res.compute_time_s),
                                    "load_average_1min_before": load}
             texts[n] = (Path(tmp) / f"w{n}" / "results.json").read_text()
     out["speedup"] = out[f"workers_{workers}"]["points_per_s"] / out["workers_1"]["points_per_s"]
+    out["cpu_per_point_ratio"] = out["workers_1"]["cpu_per_point_s"] / out[f"workers_{workers}"]["cpu_per_point_s"]
     out["identical_results"] = texts[1] == texts[workers]
     return out
 

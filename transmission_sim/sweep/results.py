@@ -4,7 +4,7 @@ Layout of a sweep directory::
 
     DIR/sweep.json                  the plan of the last run (scenario, axes, mode, fixed overrides)
     DIR/points/<id>/result.json     one finished point: id, overrides, status, error, metrics, bag
-    DIR/points/<id>/timing.json     wall time and worker of that run (not part of the results)
+    DIR/points/<id>/timing.json     wall and CPU time and worker of that run (not part of the results)
     DIR/points/<id>/bag/            the point's rosbag2 bag
     DIR/results.json, results.csv   every point of the plan in plan order (pending ones too)
     DIR/plots/*.png                 see :mod:`.plots`

@@ -308,7 +308,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         if status not in ("ok", "failed"):
             return  # interrupted inside the worker: stays pending
         record = result_record(point, status, res.get("metrics"), res.get("error"))
-        timing = {k: res[k] for k in ("wall_time_s", "worker") if k in res}
+        timing = {k: res[k] for k in ("wall_time_s", "cpu_time_s", "worker") if k in res}
         write_result(out, record, timing)
         counts["done"] += 1
         counts["computed"] += 1

@@ -96,12 +96,13 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
         metrics: ``rattle`` and/or ``clunk`` (``SweepPlan.metrics``).
 
     Returns:
-        ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "worker": "host:pid"}`` or
+        ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "cpu_time_s": s, "worker": "host:pid"}`` or
         ``{"status": "failed", "error": ..., ...}`` or ``{"status": "interrupted", ...}``.
     """
     import socket
 
     t0 = time.monotonic()
+    c0 = time.process_time()
     info = {"worker": f"{socket.gethostname()}:{os.getpid()}"}
     try:
         from transmission_sim.analysis import indices_from_bag
@@ -123,7 +124,8 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
             from transmission_sim.analysis.clunk import clunk_from_bag
 
             values.update(clunk_metrics_of(clunk_from_bag(bag, scenario.model)))
-        return {"status": "ok", "metrics": values, "wall_time_s": time.monotonic() - t0, **info}
+        return {"status": "ok", "metrics": values, "wall_time_s": time.monotonic() - t0,
+                "cpu_time_s": time.process_time() - c0, **info}
     except Exception as err:  # a bad point is a result, not a crash of the sweep
         return {"status": "failed", "error": f"{type(err).__name__}: {err}",
                 "wall_time_s": time.monotonic() - t0, **info}
