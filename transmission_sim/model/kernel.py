@@ -83,14 +83,14 @@ def _sign(x):
     return 1 if x > 0.0 else (-1 if x < 0.0 else 0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rhs(y, dy, mf, ft, md, fs, inp, m, sc):
     """dy = f(y); also writes the mesh force F (N) of every mesh into ``mf`` and the torque of
     every friction row (N m, transmitted from body_a) into ``ft``."""
     _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rhs_fast(y, dy, mf, ft, md, fs, inp, m, sc):  # noqa: ARG001 - same signature as rhs
     """:func:`rhs` of a driveline without nl elements, friction rows, carriers or oil films."""
     _rhs_fast(y, dy, mf, md, fs, inp, m)
@@ -113,8 +113,10 @@ def _rhs_fast(y, dy, mf, md, fs, inp, m):
     Two bodies of the right-hand side, each numba-inlined only into its own hot loop: ``_rhs_full``
     in ``_rk4``, this one in ``_rk4_fast`` and the plain-RK4 path of ``advance``. The nl and
     friction sections in the same body cost drivelines that have none of them 40-60 % of their
-    speed (measured), and a call instead of inlining passes the ~30 model arrays with a
-    reference-count update each, more than the right-hand side costs."""
+    speed (measured). The hot functions (``rhs``, ``rhs_fast``, ``_rk4``, ``_rk4_fast``,
+    ``_find_event``, ``_integrate``) are compiled with ``_nrt=False`` (no reference counting: they
+    allocate nothing), so a call passes its ~50 arrays without a reference-count update each; with
+    the updates, perf showed them at two thirds of the kernel's time."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, False)
     inv_inertia = m[0]
     n = inv_inertia.shape[0]
@@ -558,7 +560,7 @@ def hermite_root(g0, v0, g1, v1):
     return hi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _rk4(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
     """One classical RK4 step of size hh from (y, k1 = f(y)) into y_out (kk: (4, ny) scratch;
     y_out may be y)."""
@@ -581,7 +583,7 @@ def _rk4(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
         y_out[i] = y[i] + sixth * acc[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _rk4_fast(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
     """:func:`_rk4` with ``_rhs_fast`` inlined instead of ``_rhs_full``."""
     ny = y.shape[0]
@@ -640,7 +642,7 @@ def _contact_root(g0, v0, g1, v1, xb, mode, r):
     return hermite_root(g0 - bnd, v0, g1 - bnd, v1)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
     """Earliest mode switch in the trial step y -> y1; ev = (kind, index, new mode). Returns s or 2.
 
@@ -812,7 +814,6 @@ def advance(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, 
     inv_inertia = m[0]
     clutch_exact = m[5]
     mesh_body = m[6]
-    mesh_par = m[7]
     mesh_exact = m[8]
     bl_exact = m[22]
     fc_body = m[24]
@@ -821,24 +822,10 @@ def advance(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, 
     nm = mesh_body.shape[0]
     nf = fc_body.shape[0]
     work = np.empty((8, ny))
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[4]
-    kk = work[1:5]  # k2, k3, k4 and the RK4 accumulator of _rk4
-    yt = work[5]
-    y1 = work[6]
-    f1 = work[7]
     mfw = np.empty((3, max(nm, 1)))
-    mf0 = mfw[0]
-    mf1 = mfw[1]
-    mfs = mfw[2]
     ftw = np.zeros((3, max(nf, 1)))
-    ft0 = ftw[0]
-    ft1 = ftw[1]
-    fts = ftw[2]
     ev = np.zeros(3, dtype=np.int64)
-    refresh_modes(y, k1, mf0, ft0, md, fs, inp, m, sc, n_sub * h)
+    refresh_modes(y, work[0], mfw[0], ftw[0], md, fs, inp, m, sc, n_sub * h)
     # no friction rows, nl elements, carriers or oil films: _rhs_fast
     fast = nf == 0 and m[17].shape[0] == 0 and m[30][:, 0].sum() == 0.0
     for j in range(nm):
@@ -854,6 +841,41 @@ def advance(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, 
     for j in range(bl_exact.shape[0]):
         if bl_exact[j]:
             exact = True
+    return _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force,
+                      ev_count, fast, exact, work, mfw, ftw, ev)
+
+
+@njit(cache=True, _nrt=False)
+def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force, ev_count,
+               fast, exact, work, mfw, ftw, ev):
+    """The substep loop of :func:`advance` on its scratch arrays (``work`` (8, ny), ``mfw`` (3, meshes),
+    ``ftw`` (3, friction rows), ``ev`` (3,)). Compiled without numba's reference counting
+    (``_nrt=False``: it allocates nothing): with it, the array arguments of the three calls per
+    substep cost more reference-count updates than the right-hand side itself (perf, seed 004 model:
+    advance 164 -> 73 us per 1 ms step of 100 substeps; dct_upshift_1_to_4 integrator alone
+    real-time factor 1.56 -> 5.76)."""
+    inv_inertia = m[0]
+    mesh_body = m[6]
+    mesh_par = m[7]
+    fc_body = m[24]
+    n = inv_inertia.shape[0]
+    ny = 2 * n
+    nm = mesh_body.shape[0]
+    nf = fc_body.shape[0]
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[4]
+    kk = work[1:5]  # k2, k3, k4 and the RK4 accumulator of _rk4
+    yt = work[5]
+    y1 = work[6]
+    f1 = work[7]
+    mf0 = mfw[0]
+    mf1 = mfw[1]
+    mfs = mfw[2]
+    ft0 = ftw[0]
+    ft1 = ftw[1]
+    fts = ftw[2]
     n_events = 0
     if not exact:
         # plain RK4; the four stages share one inlined copy of the right-hand side
