@@ -9,6 +9,7 @@ Benchmarks (see each module's docstring and docs/benchmarks.md):
   contact  exact vs smoothed contact: per-mesh indices against sigma_1 and dt (own table)
   sweep    parameter-sweep throughput, 2 workers against 1
   shifting dct_upshift_1_to_4 real-time factor (integrator alone, all nodes); seed 003 sweep time
+  latency  external-TCU latency (command published -> first /driveline/state reflecting it), DCT
   housing  housing estimator cost per 1 ms step, 16 bearings x 3 directions -> 3 outputs, 8192 taps
 
 Every benchmark warms its kernels up before timing. Prints one aligned table (name, value, unit,
@@ -30,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import BenchResult, Row, jsonable, loadavg, machine_info, utc_now  # noqa: E402
 
-NAMES = ("kernel", "lsoda", "ros", "realtime", "startup", "contact", "sweep", "shifting", "housing")
+NAMES = ("kernel", "lsoda", "ros", "realtime", "latency", "startup", "contact", "sweep", "shifting", "housing")
 
 
 def _runner(name: str, args: argparse.Namespace):
@@ -54,6 +55,10 @@ def _runner(name: str, args: argparse.Namespace):
         import bench_realtime
 
         return lambda: bench_realtime.run(args.quick, args.domain_id)
+    if name == "latency":
+        import bench_latency
+
+        return lambda: bench_latency.run(args.quick, args.domain_id)
     if name == "housing":
         import bench_housing
 

@@ -12,6 +12,13 @@ export AMENT_PREFIX_PATH="$venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
 export CMAKE_PREFIX_PATH="$venv${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+# One BLAS / OpenMP thread per process: every matrix here is small, and OpenBLAS's idle worker
+# threads busy-wait after each call, taking the other core from sweep workers and ROS nodes
+# (perf of one seed-003 sweep task: 27 % of its samples in blas_thread_server; 0.82 -> 1.52 M
+# substeps per CPU second with one thread).
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
+export MKL_NUM_THREADS="${MKL_NUM_THREADS:-1}"
 # numba's cache=True keys a kernel on its own file only; the kernels inline force laws from
 # model/elements/*.py, so the cache directory is keyed on the whole model/ source: an edit
 # anywhere there gives a fresh cache instead of a stale compiled kernel.
