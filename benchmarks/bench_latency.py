@@ -35,11 +35,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import ROOT, BenchResult, Row  # noqa: E402
 
 SCENARIO = ROOT / "config" / "scenarios" / "dct_upshift_1_to_4.yaml"
+STEP_S = 0.004  # exchange step: a TCU task rate; at 1 ms the DCT node set saturates the 2 cores
 TOGGLE_S = 0.02
 PRESSURES_PA = (12.0e5, 13.0e5)
 GAIN_NM_PA = 1.2e-4  # brake_fl torque_per_pressure_nm_pa (config/models/dct_7speed.yaml)
 ENGINE_TORQUE_NM = 30.0
 MATCH_NM = 0.5
+SCENARIO_TEXT = """\
+base: {base}
+name: dct_external_tcu
+overrides:
+  tcu:                       # the whole tcu block: no replay node, the bench is the TCU
+    kind: external
+    command:                 # held until the bench's first command: 1st gear, K1 closed
+      engine_torque_request_nm: 30.0
+      throttle: 0.2
+      clutches: {{K1: 85.0, K2: 0.0}}
+      sleeves: {{fork_13: -8.2e-3, fork_24: 0.0}}
+"""
 
 
 def _measure(duration_s: float, log_dir: Path) -> dict:
@@ -53,11 +66,13 @@ def _measure(duration_s: float, log_dir: Path) -> dict:
     from transmission_sim_msgs.msg import DrivelineState, TcuCommand
 
     out = log_dir / "bag"
+    scenario = log_dir / "dct_external_tcu.yaml"
+    scenario.write_text(SCENARIO_TEXT.format(base=SCENARIO))
     run = subprocess.Popen(
-        [sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(out), "--realtime",
-         "--duration", str(duration_s), "--set", "tcu.kind=external"],
+        [sys.executable, "-m", "transmission_sim.cli", "run", str(scenario), "--out", str(out), "--realtime",
+         "--duration", str(duration_s), "--set", f"run.exchange_step_s={STEP_S}"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ))
-    base = load_scenario(SCENARIO).tcu.command
+    base = load_scenario(scenario).tcu.command
     sent: list[tuple[float, float]] = []  # (publish time, expected |torque|)
     got: dict[int, float] = {}  # toggle index -> arrival time of its first state
     state = {"brake": -1, "last": -1}
@@ -84,7 +99,8 @@ def _measure(duration_s: float, log_dir: Path) -> dict:
         while time.monotonic() < deadline and not stepping_started(log) and run.poll() is None:
             executor.spin_once(timeout_sec=0.1)
         if not stepping_started(log):
-            raise RuntimeError(f"the realtime run did not start: {log}")
+            err = run.communicate(timeout=30)[1].decode() if run.poll() is not None else ""
+            raise RuntimeError(f"the realtime run did not start: {log}: {err[-1500:]}")
         t_end = time.monotonic() + duration_s - 2.0
         step = 0
         next_toggle = time.monotonic() + 1.0  # discovery of the new publisher first

@@ -72,6 +72,7 @@ class RunSummary:
             r = self.realtime
             lines += [f"realtime         overruns {r['overruns']}, dropped deadlines {r['dropped_deadlines']}, "
                       f"jitter p50 {r['jitter_p50_ms']:.3f} / p99 {r['jitter_p99_ms']:.3f} / max {r['jitter_max_ms']:.3f} ms, "
+                      f"step time p99 {r.get('step_p99_ms', 0.0):.3f} / max {r.get('step_max_ms', 0.0):.3f} ms, "
                       f"late inputs {r['late_inputs']} (policy {r['late_policy']})"]
         lines += ["peak RSS         " + ", ".join(f"{n} {mb:.0f} MB" for n, mb in self.peak_rss_mb.items())]
         return "\n".join(lines)
@@ -284,7 +285,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         first_step_wall_s=float(integ.get("first_step_wall_s", 0.0)),
         steady_real_time_factor=float(integ.get("steady_real_time_factor", 0.0)),
         realtime={k: integ[k] for k in ("overruns", "dropped_deadlines", "jitter_p50_ms", "jitter_p99_ms",
-                                        "jitter_max_ms", "late_inputs", "late_policy") if k in integ},
+                                        "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,
         interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks)
     if out.exists():

@@ -53,3 +53,16 @@ def test_drop_re_anchors_after_more_than_one_period_late():
 def test_unknown_policy_is_refused():
     with pytest.raises(ValueError, match="late-step policy"):
         RealtimePacer(0.001, 1, policy="skip")  # type: ignore[arg-type]
+
+
+def test_step_time_is_begin_to_end_of_each_step():
+    p = RealtimePacer(period_s=0.001, n_steps=100)
+    p.start(0.0)
+    for k in range(100):
+        work = 0.0009 if k == 50 else 0.0002   # one slow step among 99 of 0.2 ms
+        p.begin_step(k, k * 0.001)
+        p.end_step(k, k * 0.001 + work)
+    s = p.summary()
+    assert s.step_max_ms == pytest.approx(0.9)
+    # numpy's linear percentile: the 99th of 99 x 0.2 and one 0.9 lies 0.01 of the way up to 0.9
+    assert s.step_p99_ms == pytest.approx(0.2 + 0.01 * 0.7)

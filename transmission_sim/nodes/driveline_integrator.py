@@ -39,6 +39,7 @@ count and the wall time of the stepping loop.
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import sys
@@ -59,6 +60,13 @@ from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node
                                             run_node, spin_until)
 from transmission_sim.model.bearings import bearing_map_of, step_bearing_forces
 from transmission_sim_msgs.msg import BearingForces, DrivelineState, EngineExcitation, HousingAcceleration, TcuCommand
+
+GC_EVERY_STEPS = 50
+"""Realtime: collect the two young GC generations every this many steps (automatic collection is off)."""
+GC_FULL_EVERY = 20
+"""... and every this many times a full collection (objects frozen at the start are never scanned)."""
+GC_SLACK_S = 0.0005
+"""... but only when the next deadline is at least this far away (s)."""
 
 
 class DrivelineIntegrator(Node):
@@ -288,10 +296,19 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     if stop.is_set:
         return {"steps": 0, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0}
     held = {"/engine/excitation": node.excitation.pop(0), "/tcu/command": node.command.pop(0)}
+    # No automatic garbage collection while paced: a collection can start inside any step, and a
+    # full one over the ~10^5 start-up objects of numba, numpy and rclpy takes milliseconds.
+    # Start-up objects are frozen out of the collector; the generations are collected by hand in
+    # the slack before a deadline (GC_EVERY_STEPS; every GC_FULL_EVERY-th time a full collection,
+    # which after the freeze only scans what the run itself created).
+    gc.freeze()
+    gc.disable()
     node.get_logger().info("first step inputs held; pacing starts")
     pacer.start(time.monotonic())
     next_diag = pacer.deadline(0) + 1.0
     for k in range(node.n_steps):
+        if k % GC_EVERY_STEPS == 0 and pacer.deadline(k) - time.monotonic() > GC_SLACK_S:
+            gc.collect(2 if k % (GC_EVERY_STEPS * GC_FULL_EVERY) == 0 else 1)
         while not stop.is_set and (remaining := pacer.deadline(k) - time.monotonic()) > 0:
             executor.spin_once(timeout_sec=remaining)  # returns early for each input event
         if stop.is_set:
@@ -325,13 +342,14 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             level = DiagnosticStatus.WARN if silent else DiagnosticStatus.OK
             message = ("silent: " + ", ".join(sorted(silent))) if silent else "realtime"
             node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", message, values, level))
+    gc.enable()
     ps = pacer.summary()
     steps = ps.steps
     return {"steps": steps, "sim_time_s": steps * period_s, "wall_time_s": steps * period_s / ps.real_time_factor
             if ps.real_time_factor > 0 else 0.0, "real_time_factor": ps.real_time_factor,
             "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,
             "jitter_p50_ms": ps.jitter_p50_ms, "jitter_p99_ms": ps.jitter_p99_ms, "jitter_max_ms": ps.jitter_max_ms,
-            "late_inputs": late, "late_policy": node.late_policy}
+            "step_p99_ms": ps.step_p99_ms, "step_max_ms": ps.step_max_ms, "late_inputs": late, "late_policy": node.late_policy}
 
 
 def main(args: list[str] | None = None) -> None:

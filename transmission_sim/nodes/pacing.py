@@ -34,6 +34,8 @@ class PacingSummary:
     jitter_p50_ms: float
     jitter_p99_ms: float
     jitter_max_ms: float
+    step_p99_ms: float = 0.0  # duration of a step (start -> end), 99th percentile
+    step_max_ms: float = 0.0
 
 
 class RealtimePacer:
@@ -45,6 +47,8 @@ class RealtimePacer:
         self.period_s = float(period_s)
         self.policy = policy
         self._jitter = np.zeros(max(n_steps, 1))
+        self._busy = np.zeros(max(n_steps, 1))
+        self._begin = 0.0
         self._t0 = 0.0
         self._first = 0.0
         self._last_end = 0.0
@@ -66,8 +70,10 @@ class RealtimePacer:
             self._t0 += missed * self.period_s
             late = now - self.deadline(k)
         self._jitter[k] = max(late, 0.0)
+        self._begin = now
 
     def end_step(self, k: int, now: float) -> None:
+        self._busy[k] = now - self._begin
         if now > self.deadline(k + 1):
             self.overruns += 1
         self.steps = k + 1
@@ -77,5 +83,7 @@ class RealtimePacer:
         j = self._jitter[: self.steps] * 1e3
         wall = self._last_end - self._first
         p50, p99, jmax = (np.percentile(j, 50), np.percentile(j, 99), j.max()) if self.steps else (0.0, 0.0, 0.0)
+        busy = self._busy[: self.steps] * 1e3
+        b99, bmax = (np.percentile(busy, 99), busy.max()) if self.steps else (0.0, 0.0)
         return PacingSummary(self.steps, self.steps * self.period_s / wall if wall > 0 else 0.0, self.overruns,
-                             self.dropped_deadlines, float(p50), float(p99), float(jmax))
+                             self.dropped_deadlines, float(p50), float(p99), float(jmax), float(b99), float(bmax))
