@@ -40,6 +40,10 @@ class RunError(RuntimeError):
     """A node failed or the run could not be completed; the message names the node."""
 
 
+REALTIME_LEAD_STEPS = 20
+"""Realtime: the schedule-driven sources publish this many steps ahead of /clock (20 ms at 1 ms), more
+than their batching pause plus the DDS hop, so that step k finds its own inputs."""
+
 @dataclass(frozen=True)
 class RunSummary:
     steps: int
@@ -180,6 +184,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     logs.mkdir(parents=True)
     domain_id = default_domain_id() if domain_id is None else domain_id
     env = child_env(domain_id, discovery)
+    if realtime:  # publish() hands the sample to a Fast DDS thread instead of sending it in the paced loop
+        env.setdefault("RMW_FASTRTPS_PUBLICATION_MODE", "ASYNCHRONOUS")
     n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
     summary_file = logs / "integrator_summary.json"
     with_housing = scenario.housing.frf is not None
@@ -191,8 +197,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                                  "late_policy": late_policy, "rt_priority": rt_priority, "cpu": cpu,
                                  "housing": with_housing},
     }
-    if realtime:  # inputs must not wait for a batch: they are held at their latest value
-        extra["engine_excitation"] = extra["tcu_replay"] = {"batch_pause_s": 0.0}
+    if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of /clock (nodes/clock_source.py)
+        extra["engine_excitation"] = extra["tcu_replay"] = {"batch_pause_s": 0.001, "lead_steps": REALTIME_LEAD_STEPS}
     procs: dict[str, subprocess.Popen[bytes]] = {}
     files = {}
     interrupted = {"signal": ""}

@@ -18,11 +18,11 @@ bodies:
 couplings:
   - {type: torsional_backlash, name: clearance, body_a: driver, body_b: input,   # 003 eq. 1, k_1 f_b1
      stiffness_nm_rad: 2.4834999981360626e+08, damping_nms_rad: 158.2203526137251,
-     half_clearance_rad: 2.837807393269099e-03, contact: exact}
+     half_clearance_rad: 2.837807393269099e-03, contact: exact, damping: always}   # 003 eq. 1-3: c_1 outside f_b1
   - {type: gear_mesh, name: mesh, body_a: input, body_b: output,   # 003 eq. 1, 4-6
      base_radius_a_m: 0.07047694655894313, base_radius_b_m: 0.07047694655894313, teeth_a: 50, teeth_b: 50,
      stiffness_n_m: 4.2e+08, damping_ns_m: 2919.4956427589095, half_backlash_m: 2.0e-04,
-     contact: exact,
+     contact: exact, damping: always,   # 003 eq. 1-3: c (r1 dtheta1 - r2 dtheta2) outside f_b
      stiffness_harmonics: [   # 003 eq. 4, k_tp = k_0/1.77, phi_r = atan2(1-cos(2 pi r 0.77), sin(2 pi r 0.77))
        {order: 1, amplitude_n_m: 9.989930e+07, phase_rad: 2.419026},
        {order: 2, amplitude_n_m: 7.493557e+07, phase_rad: 1.696460},

@@ -21,7 +21,7 @@ couplings:
   - {type: gear_mesh, name: mesh, body_a: input, body_b: output,   # 003 eq. 3-6
      base_radius_a_m: 0.07047694655894313, base_radius_b_m: 0.07047694655894313, teeth_a: 50, teeth_b: 50,
      stiffness_n_m: 4.2e+08, damping_ns_m: 2919.4956427589095, half_backlash_m: 2.0e-04,
-     contact: exact,
+     contact: exact, damping: always,   # 003 eq. 1-3: c (r1 dtheta1 - r2 dtheta2) outside f_b
      stiffness_harmonics: [   # 003 eq. 4, k_tp = k_0/1.77, phi_r = atan2(1-cos(2 pi r 0.77), sin(2 pi r 0.77))
        {order: 1, amplitude_n_m: 9.989930e+07, phase_rad: 2.419026},
        {order: 2, amplitude_n_m: 7.493557e+07, phase_rad: 1.696460},

@@ -66,3 +66,32 @@ def test_step_time_is_begin_to_end_of_each_step():
     assert s.step_max_ms == pytest.approx(0.9)
     # numpy's linear percentile: the 99th of 99 x 0.2 and one 0.9 lies 0.01 of the way up to 0.9
     assert s.step_p99_ms == pytest.approx(0.2 + 0.01 * 0.7)
+
+
+def test_scheduled_input_of_step_k_is_taken_at_step_k():
+    from transmission_sim.nodes.pacing import take_input
+
+    queue = {3: "m3", 4: "m4", 5: "m5", 7: "m7"}   # published ahead of the clock
+    assert take_input(queue, 4, any_step=False) == "m4"
+    assert queue == {5: "m5", 7: "m7"}             # 3 and 4 consumed, the future kept
+    assert take_input(queue, 4, any_step=False) is None   # nothing new for step 4: hold
+    assert take_input(queue, 6, any_step=False) == "m5"   # 6 missing: the newest before it (late)
+    assert queue == {7: "m7"}
+
+
+def test_external_command_is_the_newest_whatever_its_step():
+    from transmission_sim.nodes.pacing import take_input
+
+    queue = {10: "a", 900: "b"}
+    assert take_input(queue, 3, any_step=True) == "b" and queue == {}
+    assert take_input(queue, 4, any_step=True) is None
+
+
+def test_sources_publish_ahead_without_repeats_and_stop_at_the_last_step():
+    from transmission_sim.nodes.pacing import steps_to_publish
+
+    assert list(steps_to_publish(-1, 0, 3, 100)) == [0, 1, 2, 3]
+    assert list(steps_to_publish(3, 1, 3, 100)) == [4]            # /clock 1: only step 4 is new
+    assert list(steps_to_publish(4, 10, 3, 100)) == [10, 11, 12, 13]   # a gap in /clock: from its step
+    assert list(steps_to_publish(97, 97, 3, 100)) == [98, 99]
+    assert list(steps_to_publish(-1, 5, 0, 100)) == [5]           # no lead: the clock's own step

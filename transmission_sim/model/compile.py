@@ -279,9 +279,10 @@ def compile_model(
                     f"sleeve {c.sleeve!r} side {c.side:+d} is already used by synchronizer {other!r}",
                 )
 
-    def add_mesh(name, a, b, cc, ra, rb, rc, k, damping, xb, sigma, exact, harmonics, teeth_a, angles, oil):
+    def add_mesh(name, a, b, cc, ra, rb, rc, k, damping, xb, sigma, exact, harmonics, teeth_a, angles, oil,
+                 damping_always=False):
         me_b.append((a, b, cc))
-        me_p.append((ra, rb, k, damping, xb, sigma, rc))
+        me_p.append((ra, rb, k, damping, xb, sigma, rc, 1.0 if damping_always else 0.0))
         me_x.append(1 if exact else 0)
         for h in harmonics:
             harm.append((h.order * float(teeth_a or 0), h.amplitude_n_m, h.phase_rad))
@@ -332,6 +333,7 @@ def compile_model(
                 c.damping_coefficient_ns_m(inertia[a], inertia[b]), c.half_backlash_m,
                 sigma_1_m if sigma_1_m is not None else c.sigma_1_m, (contact or c.contact) == "exact",
                 c.stiffness_harmonics, c.teeth_a, (c.pressure_angle_rad, c.helix_angle_rad), oil,
+                c.damping == "always",
             )  # fmt: skip
         elif isinstance(c, PlanetarySet):
             kinds.append(KIND_PLANETARY)
@@ -367,7 +369,8 @@ def compile_model(
             kinds.append(KIND_BACKLASH)
             local.append(len(bl_b))
             bl_b.append((idx[c.body_a], idx[c.body_b]))
-            bl_p.append((c.stiffness_nm_rad, c.damping_nms_rad, c.half_clearance_rad, c.sigma_rad))
+            bl_p.append((c.stiffness_nm_rad, c.damping_nms_rad, c.half_clearance_rad, c.sigma_rad,
+                         1.0 if c.damping == "always" else 0.0))
             bl_x.append(1 if (contact or c.contact) == "exact" else 0)
             bl_s.append(-1)
         elif isinstance(c, FrictionClutch):
@@ -390,7 +393,7 @@ def compile_model(
             fc_s.append(-1)
             fc_y.append(k)
             bl_b.append((g, sh))
-            bl_p.append((c.dog_stiffness_nm_rad, c.dog_damping_nms_rad, c.dog_half_clearance_rad, 1.0e6))
+            bl_p.append((c.dog_stiffness_nm_rad, c.dog_damping_nms_rad, c.dog_half_clearance_rad, 1.0e6, 0.0))
             bl_x.append(1)
             bl_s.append(k)
         elif isinstance(c, _NL_CLASSES):
@@ -431,7 +434,7 @@ def compile_model(
         clutch_par=f2(cl_p, 7),
         clutch_exact=i1(cl_x),
         mesh_body=i2(me_b, 3),
-        mesh_par=f2(me_p, 7),
+        mesh_par=f2(me_p, 8),
         mesh_exact=i1(me_x),
         mesh_harm=f2(harm, 3),
         mesh_harm_start=i1(harm_start),
@@ -445,7 +448,7 @@ def compile_model(
         nl_body=i2(nl_b, 2),
         nl_par=f2(nl_p, NL_WIDTH),
         bl_body=i2(bl_b, 2),
-        bl_par=f2(bl_p, 4),
+        bl_par=f2(bl_p, 5),
         bl_exact=i1(bl_x),
         bl_sync=i1(bl_s),
         fc_body=i2(fc_b, 2),

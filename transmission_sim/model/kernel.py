@@ -218,6 +218,7 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
             f, hc = backlash_exact(d, mesh_par[j, 4], mesh_mode[j])  # 004 eq. 13
         else:
             f, hc = backlash_smoothed(d, mesh_par[j, 4], mesh_par[j, 5])  # 004 eq. 14
+        hc += mesh_par[j, 7] * (1.0 - hc)  # damping: always (003 eq. 1-3) -> 1 in the gap too
         force = k * f + mesh_par[j, 3] * dd * hc  # F = k f + c ddelta (in contact)
         if full and mesh_oil[j, 0] > 0.0:
             force += oil_film_force(d, dd, mesh_par[j, 4], mesh_oil[j, 1], mesh_oil[j, 2], mesh_oil[j, 3])  # 002 eq. 7-9
@@ -254,7 +255,7 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
             f, hc = backlash_exact(d, bl_par[j, 2], bl_mode[j])  # 003 eq. 6 in rotation
         else:
             f, hc = backlash_smoothed(d, bl_par[j, 2], bl_par[j, 3])  # 004 eq. 14 in rotation
-        t = bl_par[j, 0] * f + bl_par[j, 1] * dd * hc  # 003 eq. 1-3, clearance torque
+        t = bl_par[j, 0] * f + bl_par[j, 1] * dd * (hc + bl_par[j, 4] * (1.0 - hc))  # 003 eq. 1-3, clearance torque
         dy[n + a] -= t
         dy[n + b] += t
 
@@ -1015,7 +1016,7 @@ def coupling_outputs(y, md, fs, inp, m, sc, coupling_kind, coupling_local, pl_ra
                     _, hc = backlash_smoothed(d, mesh_par[q, 4], mesh_par[q, 5])
                 if kind == 2 or (q - j0) % 2 == 0:  # planetary: the sun meshes (even rows)
                     tq += ra * mf[q]
-                loss += mesh_par[q, 3] * dd * dd * hc
+                loss += mesh_par[q, 3] * dd * dd * (hc + mesh_par[q, 7] * (1.0 - hc))
                 if mesh_oil[q, 0] > 0.0:
                     loss += oil_film_force_loss(d, dd, mesh_par[q, 4], mesh_oil[q, 1], mesh_oil[q, 2], mesh_oil[q, 3])[1]
             out_torque[c] = tq
@@ -1060,8 +1061,9 @@ def coupling_outputs(y, md, fs, inp, m, sc, coupling_kind, coupling_local, pl_ra
                     f, hc = backlash_exact(d, bl_par[bj, 2], bl_mode[bj])
                 else:
                     f, hc = backlash_smoothed(d, bl_par[bj, 2], bl_par[bj, 3])
-                tq += bl_par[bj, 0] * f + bl_par[bj, 1] * dd * hc
-                loss += bl_par[bj, 1] * dd * dd * hc
+                hd = hc + bl_par[bj, 4] * (1.0 - hc)
+                tq += bl_par[bj, 0] * f + bl_par[bj, 1] * dd * hd
+                loss += bl_par[bj, 1] * dd * dd * hd
             out_torque[c] = tq
             out_loss[c] = loss
         else:  # friction clutch / brake

@@ -273,12 +273,12 @@ class Simulator:
             w = inv[a] + inv[b]
             rates += [np.sqrt(max(k1, k2) * w), h2 * sv / np.pi * w * (0 if cm.clutch_exact[j] else 1)]
         for j, (a, b, c3) in enumerate(cm.mesh_body):
-            ra, rb, km, c, _, _, rc = cm.mesh_par[j]
+            ra, rb, km, c, _, _, rc, _ = cm.mesh_par[j]
             kmax = km + float(np.abs(cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1], 1]).sum())
             w = ra * ra * inv[a] + rb * rb * inv[b] + (rc * rc * inv[c3] if c3 >= 0 else 0.0)
             rates += [np.sqrt(kmax * w), c * w]
         for j, (a, b) in enumerate(cm.bl_body):
-            k, c, _, _ = cm.bl_par[j]
+            k, c, _, _, _ = cm.bl_par[j]
             w = inv[a] + inv[b]
             rates += [np.sqrt(k * w), c * w]
         worst = max(rates, default=0.0) * self.substep_s

@@ -1,10 +1,16 @@
-"""A clock-driven source node: on /clock for step k, publish one message for step k.
+"""A clock-driven source node: on /clock for step k, publish the message of step k (lockstep) or
+of every step up to k + ``lead_steps`` not yet published (realtime).
 
 Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
 scenario, wrapped in the same ports. Messages are held back until every node named in
 ``readers`` (parameter, default "driveline_integrator,recorder") is matched, and go out once per
 batch of /clock messages (the integrator announces /clock ahead, see driveline_integrator); the
-pause that gathers a batch is ``batch_pause_s`` (0 in realtime mode, so inputs are not delayed).
+pause that gathers a batch is ``batch_pause_s``.
+
+Realtime: the integrator publishes /clock = t_k when step k starts and does not wait for its
+inputs, so an answer to /clock k can only reach step k + 1 or later. The values are functions of
+(step, time), so the source publishes ahead instead: ``lead_steps`` (parameter, 0 in lockstep)
+steps beyond the newest /clock, and the integrator applies the message of step k at step k.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from transmission_sim.nodes import convert
+from transmission_sim.nodes.pacing import steps_to_publish
 from transmission_sim.nodes.qos import STEP_QOS
 from transmission_sim.nodes.runtime import HeldPublisher, StopFlag, load_node_scenario, readers_parameter, spin_batched
 
@@ -29,6 +36,9 @@ class ClockDrivenSource(Node):
         self.step_ns = int(round(self.scenario.run.exchange_step_s * convert.NS_PER_S))
         self.received = 0
         self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)
+        self.lead_steps = max(0, int(self.declare_parameter("lead_steps", 0).value))
+        self.n_steps = self.scenario.run.n_steps
+        self.published = -1  # newest step published
         self.make: Callable[[int, int], Any] | None = None
         self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
         self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
@@ -41,7 +51,12 @@ class ClockDrivenSource(Node):
             return
         assert self.make is not None
         self.received += 1
-        self.out.publish(self.make(step, t_ns))
+        if self.lead_steps == 0:
+            self.out.publish(self.make(step, t_ns))
+            return
+        for s in steps_to_publish(self.published, step, self.lead_steps, self.n_steps):
+            self.out.publish(self.make(s, s * self.step_ns))
+            self.published = s
 
 
 def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:

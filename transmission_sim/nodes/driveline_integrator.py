@@ -24,9 +24,11 @@ its command for k+1 works with any lookahead, since step k+1 still waits for tha
 
 Realtime mode (``mode`` = realtime, the HIL surrogate): step k starts at its absolute deadline
 t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``), /clock = t_k
-is published then, and the step uses the newest held input of each topic, whatever its step: an
-input older than step k-1 counts as late for that topic, a topic with nothing for 1 s of wall
-time is reported silent on /diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
+is published then. The schedule-driven sources publish ahead of /clock (``lead_steps``,
+nodes/clock_source.py), so step k uses the message of step k of each, else the newest one before
+it (counted late for that topic); an external TCU's newest command is used whatever its step
+(late when older than step k-1). A topic with nothing for 1 s of wall time is reported silent on
+/diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
 ``cpu`` >= 0 pins the process; the log says when the OS refuses. Counters (real-time factor,
 overruns, dropped deadlines, late inputs per topic, jitter p50/p99/max) go to /diagnostics about
 once a second and into the summary.
@@ -54,7 +56,7 @@ from rosgraph_msgs.msg import Clock
 from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
-from transmission_sim.nodes.pacing import POLICIES, RealtimePacer
+from transmission_sim.nodes.pacing import POLICIES, RealtimePacer, take_input
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
                                             run_node, spin_until)
@@ -318,11 +320,11 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         if k > 0:
             node.clock_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
         for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
-            if queue:
-                newest = max(queue)
-                held[topic] = queue[newest]
-                queue.clear()
-            if int(held[topic].step) < k - 1:
+            external = topic == "/tcu/command" and node.external_tcu
+            msg = take_input(queue, k, any_step=external)
+            if msg is not None:
+                held[topic] = msg
+            if int(held[topic].step) < (k - 1 if external else k):
                 late[topic] += 1
             if now - node.arrival[topic] > 1.0:
                 silent.add(topic)

@@ -17,7 +17,7 @@ k + 1. Policies for a late start:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -87,3 +87,32 @@ class RealtimePacer:
         b99, bmax = (np.percentile(busy, 99), busy.max()) if self.steps else (0.0, 0.0)
         return PacingSummary(self.steps, self.steps * self.period_s / wall if wall > 0 else 0.0, self.overruns,
                              self.dropped_deadlines, float(p50), float(p99), float(jmax), float(b99), float(bmax))
+
+
+def take_input(queue: dict[int, Any], k: int, any_step: bool) -> Any | None:
+    """The message realtime step ``k`` takes from ``queue`` (step -> message), or None (hold).
+
+    Schedule-driven sources publish ahead (``lead_steps``): the newest message of a step <= k is
+    taken and every message of a step <= k removed; later steps stay queued for their own step.
+    ``any_step`` (an external TCU, whose step numbers are its own): the newest message, whatever
+    its step, and the queue is emptied.
+    """
+    if not queue:
+        return None
+    if any_step:
+        msg = queue[max(queue)]
+        queue.clear()
+        return msg
+    due = [s for s in queue if s <= k]
+    if not due:
+        return None
+    msg = queue[max(due)]
+    for s in due:
+        del queue[s]
+    return msg
+
+
+def steps_to_publish(published: int, clock_step: int, lead_steps: int, n_steps: int) -> range:
+    """Steps a schedule-driven source publishes on /clock = ``clock_step``: those after the newest
+    one published (``published``) up to ``clock_step + lead_steps``, within the run's ``n_steps``."""
+    return range(max(published + 1, clock_step), min(clock_step + lead_steps, n_steps - 1) + 1)

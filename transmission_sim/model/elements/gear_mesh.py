@@ -7,7 +7,9 @@ Along the line of action (body_a = driver with base radius r_a, body_b = driven,
     tau_a = -r_a * F,  tau_b = +r_b * F,  transmitted torque T = r_a * F
 
 - backlash, exact form (004 eq. 13): ``f = delta - x_b`` (delta > x_b), ``0`` (|delta| <= x_b),
-  ``delta + x_b`` (delta < -x_b); the damping acts only in contact (h = 1 in contact, 0 in the gap).
+  ``delta + x_b`` (delta < -x_b); the damping acts only in contact (h = 1 in contact, 0 in the gap;
+  004 eq. 13), or with ``damping: always`` also in the gap (h = 1: the linear viscous mesh damping
+  of 003 eq. 1-3, which is not multiplied by the backlash function).
   The kernel freezes the contact state inside an RK4 step and locates contact / separation inside
   the step, so no corner of f lies inside an RK4 stage (see ``kernel.py``).
 - backlash, smoothed form (004 eq. 14): ``f = delta + ((delta-x_b)*xi(delta-x_b) - (delta+x_b)*xi(delta+x_b))/2``
@@ -86,6 +88,7 @@ class GearMesh:
     pressure_angle_rad: float = 0.3490658503988659
     helix_angle_rad: float = 0.0
     oil_film: Any = None  # elements.oil_film.OilFilm or None
+    damping: Literal["contact", "always"] = "contact"
 
     def force_components(self, force_n: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(tangential, radial, axial) force (N) from the mesh force F (000 eq. 1).
@@ -138,6 +141,7 @@ class GearMesh:
             stiffness_harmonics=tuple(harmonics),
             contact=f.choice("contact", ("exact", "smoothed"), "smoothed"),  # type: ignore[arg-type]
             sigma_1_m=f.number("sigma_1_m", 1.0e8, gt=0.0),
+            damping=f.choice("damping", ("contact", "always"), "contact"),  # type: ignore[arg-type]
             pressure_angle_rad=f.number("pressure_angle_rad", 0.3490658503988659, gt=0.0, le=0.8),
             helix_angle_rad=f.number("helix_angle_rad", 0.0, ge=-0.8, le=0.8),
             oil_film=_oil_film(f),

@@ -7,7 +7,9 @@ centre for the dog teeth of a synchronizer). With half clearance ``b``::
 
 - exact form: ``f = d - b`` (d > b), ``0`` (|d| <= b), ``d + b`` (d < -b); ``h`` = 1 in contact,
   0 in the clearance (003 eq. 6, the backlash function in rotation instead of along the line of
-  action); contact and separation are located inside the substep (``kernel.py``).
+  action); contact and separation are located inside the substep (``kernel.py``). With
+  ``damping: always`` h = 1 everywhere: 003 eq. 1-3 write the damping ``c_1 (r_D dtheta_D - r_1
+  dtheta_1)`` outside the backlash function, so it also acts across the open clearance.
 - smoothed form: 004 eq. 14 in rotation with ``xi(x) = 2/pi*atan(sigma_rad*x)``.
 
 003 uses it as the engaging clearance (synchronizer sleeve / spline) in series with the gear pair:
@@ -44,6 +46,7 @@ class TorsionalBacklash:
     damping_nms_rad: float = 0.0
     contact: Literal["exact", "smoothed"] = "exact"
     sigma_rad: float = 1.0e6
+    damping: Literal["contact", "always"] = "contact"
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> TorsionalBacklash:
@@ -56,6 +59,7 @@ class TorsionalBacklash:
             damping_nms_rad=f.number("damping_nms_rad", 0.0, ge=0.0),
             contact=f.choice("contact", ("exact", "smoothed"), "exact"),  # type: ignore[arg-type]
             sigma_rad=f.number("sigma_rad", 1.0e6, gt=0.0),
+            damping=f.choice("damping", ("contact", "always"), "contact"),  # type: ignore[arg-type]
         )
         if el.body_a == el.body_b:
             raise f.error("body_b", f"needs two different bodies, got {el.body_b!r} twice")
