@@ -166,6 +166,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY
+
     parser = argparse.ArgumentParser(prog="transmission-sim", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"transmission-sim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -187,7 +189,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="pace the integrator on the wall clock with held inputs (HIL surrogate) instead of lockstep")
     p.add_argument("--late-policy", choices=("catch_up", "drop"), default="catch_up",
                    help="realtime: a late step catches up (keep absolute deadlines) or drops the missed deadlines")
-    p.add_argument("--rt-priority", type=int, default=0, help="realtime: SCHED_FIFO priority of the integrator (0 = off)")
+    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY,
+                   help=f"realtime: SCHED_FIFO priority of the integrator (default {DEFAULT_RT_PRIORITY}; 0 = normal "
+                        "scheduling; the log says when the OS refuses)")
     p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
     p.add_argument("--foxglove", action="store_true",
                    help="also serve the topics to Foxglove (WebSocket on 127.0.0.1, see docs/live_inspection.md)")

@@ -30,6 +30,7 @@ from typing import Any
 
 from transmission_sim.bag import BagReader
 from transmission_sim.simulate import run_metadata
+from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY
 
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "tcu_controller",
               "driveline_integrator")
@@ -117,6 +118,11 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     # spin, which starves the lockstep chain (measured: housing_estimator at 50 % CPU without this).
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         env.setdefault(var, "1")
+    # publish() hands each sample to a Fast DDS thread instead of sending it to every reader in the
+    # caller: the integrator's three publishes per step cost about 0.2 ms each when sent in its own
+    # loop (cProfile, DCT). Lockstep DCT all nodes: RTF 0.85 / 0.75 synchronous against 1.01 / 0.81
+    # asynchronous (two interleaved pairs). Same samples, same order per topic.
+    env.setdefault("RMW_FASTRTPS_PUBLICATION_MODE", "ASYNCHRONOUS")
     return env
 
 
@@ -166,7 +172,7 @@ def _tail(path: Path, lines: int = 6) -> str:
 def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
               domain_id: int | None = None, discovery: str = "localhost",
               kill_after_s: dict[str, float] | None = None, realtime: bool = False,
-              late_policy: str = "catch_up", rt_priority: int = 0, cpu: int = -1,
+              late_policy: str = "catch_up", rt_priority: int = DEFAULT_RT_PRIORITY, cpu: int = -1,
               foxglove_port: int | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
@@ -184,8 +190,6 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     logs.mkdir(parents=True)
     domain_id = default_domain_id() if domain_id is None else domain_id
     env = child_env(domain_id, discovery)
-    if realtime:  # publish() hands the sample to a Fast DDS thread instead of sending it in the paced loop
-        env.setdefault("RMW_FASTRTPS_PUBLICATION_MODE", "ASYNCHRONOUS")
     n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
     summary_file = logs / "integrator_summary.json"
     with_housing = scenario.housing.frf is not None

@@ -21,6 +21,11 @@ from typing import Any, Literal
 
 import numpy as np
 
+DEFAULT_RT_PRIORITY = 50
+"""Realtime: SCHED_FIFO priority asked for the integrator (0: normal scheduling). Without it the
+other four processes take its core often enough to make most 1 ms steps late on 2 CPUs
+(benchmark realtime, default scenario: overruns 73 % at priority 0)."""
+
 Policy = Literal["catch_up", "drop"]
 POLICIES = ("catch_up", "drop")
 
