@@ -24,6 +24,7 @@ from launch_ros.actions import Node
 
 def _nodes(context, *_args, **_kwargs):
     from transmission_sim.model import load_scenario
+    from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
     from transmission_sim.simulate import run_metadata
 
     scenario_path = LaunchConfiguration("scenario").perform(context)
@@ -44,8 +45,8 @@ def _nodes(context, *_args, **_kwargs):
     if with_housing:
         actions.append(Node(package="transmission_sim", executable="housing_estimator", name="housing_estimator",
                             parameters=[common]))
-    # realtime: the sources publish without batching, inputs are held at their latest value
-    source = {**common, **({"batch_pause_s": 0.0} if mode == "realtime" else {})}
+    # realtime: the sources publish ahead of /clock, step k takes its own inputs (nodes/clock_source.py)
+    source = {**common, **(realtime_source_parameters() if mode == "realtime" else {})}
     actions.append(Node(package="transmission_sim", executable="engine_excitation", name="engine_excitation",
                         parameters=[source]))
     if scenario.tcu.kind == "controller":  # closed loop: answers /driveline/state k-1 with /tcu/command k
@@ -55,7 +56,8 @@ def _nodes(context, *_args, **_kwargs):
         actions.append(Node(package="transmission_sim", executable="tcu_replay", name="tcu_replay",
                             parameters=[source]))
     actions.append(Node(package="transmission_sim", executable="driveline_integrator", name="driveline_integrator",
-                        parameters=[{**common, "mode": mode, "housing": with_housing, "recorder": record}]))
+                        parameters=[{**common, "mode": mode, "housing": with_housing, "recorder": record,
+                                     **({"rt_priority": DEFAULT_RT_PRIORITY} if mode == "realtime" else {})}]))
     return actions
 
 

@@ -30,7 +30,7 @@ from typing import Any
 
 from transmission_sim.bag import BagReader
 from transmission_sim.simulate import run_metadata
-from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY
+from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
 
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "tcu_controller",
               "driveline_integrator")
@@ -41,9 +41,6 @@ class RunError(RuntimeError):
     """A node failed or the run could not be completed; the message names the node."""
 
 
-REALTIME_LEAD_STEPS = 20
-"""Realtime: the schedule-driven sources publish this many steps ahead of /clock (20 ms at 1 ms), more
-than their batching pause plus the DDS hop, so that step k finds its own inputs."""
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -202,7 +199,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                                  "housing": with_housing},
     }
     if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of /clock (nodes/clock_source.py)
-        extra["engine_excitation"] = extra["tcu_replay"] = {"batch_pause_s": 0.001, "lead_steps": REALTIME_LEAD_STEPS}
+        extra["engine_excitation"] = extra["tcu_replay"] = realtime_source_parameters()
     procs: dict[str, subprocess.Popen[bytes]] = {}
     files = {}
     interrupted = {"signal": ""}

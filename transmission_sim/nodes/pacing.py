@@ -26,6 +26,16 @@ DEFAULT_RT_PRIORITY = 50
 other four processes take its core often enough to make most 1 ms steps late on 2 CPUs
 (benchmark realtime, default scenario: overruns 73 % at priority 0)."""
 
+REALTIME_LEAD_STEPS = 20
+"""Realtime: the schedule-driven sources publish this many steps ahead of /clock (20 ms at 1 ms), more
+than their batching pause plus the DDS hop, so that step k finds its own inputs."""
+
+
+def realtime_source_parameters() -> dict[str, float | int]:
+    """ROS parameters of engine_excitation and tcu_replay in a realtime run (launcher and launch file)."""
+    return {"batch_pause_s": 0.001, "lead_steps": REALTIME_LEAD_STEPS}
+
+
 Policy = Literal["catch_up", "drop"]
 POLICIES = ("catch_up", "drop")
 
