@@ -51,12 +51,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--count", type=int, default=None)
     ap.add_argument("--steps", type=int, default=None, help="RK4 substeps per frequency")
     ap.add_argument("--skip", type=int, default=None, help="substeps skipped before acquisition")
+    ap.add_argument("--start", choices=("continue", "rest"), default=None,
+                    help="continue: each frequency from the previous one's state (default); rest: each from the "
+                         "undeformed state (independent runs, docs/seed_003_fit.md)")
     args = ap.parse_args(argv)
 
     configs = _list(args.configs, CONFIGS, "configs")
     directions = _list(args.directions, DIRECTIONS, "directions")
     given = dict(start_hz=args.start_hz, step_hz=args.step_hz, count=args.count,
-                 steps_per_frequency=args.steps, skip_steps=args.skip)  # fmt: skip
+                 steps_per_frequency=args.steps, skip_steps=args.skip, start=args.start)  # fmt: skip
     scenarios = default_scenarios(ROOT / "config" / "scenarios")
     try:
         base = QUICK if args.quick else SweepSettings()

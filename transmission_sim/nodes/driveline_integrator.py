@@ -61,6 +61,7 @@ from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
                                             run_node, spin_until)
 from transmission_sim.model.bearings import bearing_map_of, step_bearing_forces
+from transmission_sim.model.setup import build_housing
 from transmission_sim_msgs.msg import BearingForces, DrivelineState, EngineExcitation, HousingAcceleration, TcuCommand
 
 GC_EVERY_STEPS = 50
@@ -96,6 +97,10 @@ class DrivelineIntegrator(Node):
         self.model = compile_scenario(self.scenario)
         self.sim = build_simulator(self.scenario, self.model)
         self.bearing_map = bearing_map_of(self.model)  # None without a geometry: no bearing forces
+        housing = build_housing(self.scenario, self.model) if self.expect_housing else None
+        # which of our outputs the housing estimator subscribes to (what its FRF set reads)
+        self.housing_reads = (("/driveline/state",) if housing is not None and housing.needs_mesh_forces else ()) + (
+            ("/driveline/bearing_forces",) if housing is not None and housing.needs_bearing_forces else ())
         self.step_ns = int(round(run.exchange_step_s * convert.NS_PER_S))
         self.n_steps = int(round(run.duration_s / run.exchange_step_s))
         self.timeout_s = float(run.lockstep_timeout_s)
@@ -140,13 +145,16 @@ class DrivelineIntegrator(Node):
         tcu_node = "tcu_controller" if closed_loop else "tcu_replay"
         clock_readers = ("engine_excitation",) + (() if self.external_tcu or closed_loop else ("tcu_replay",)) + (
             ("recorder",) if self.expect_recorder else ())
-        state_readers = (("housing_estimator",) if self.expect_housing else ()) + (
+        state_readers = (("housing_estimator",) if "/driveline/state" in self.housing_reads else ()) + (
             ("recorder",) if self.expect_recorder else ()) + (("tcu_controller",) if closed_loop else ())
         checks = [
             ("/engine/excitation", ("engine_excitation",), "publisher", self.ex_sub.get_publisher_count()),
             ("/clock", clock_readers, "subscriber", self.clock_pub.get_subscription_count()),
             ("/driveline/state", state_readers, "subscriber", self.state_pub.get_subscription_count()),
         ]
+        if "/driveline/bearing_forces" in self.housing_reads:
+            checks.append(("/driveline/bearing_forces", ("housing_estimator",), "subscriber",
+                           self.bearing_pub.get_subscription_count()))
         if not self.external_tcu:
             checks.append(("/tcu/command", (tcu_node,), "publisher", self.cmd_sub.get_publisher_count()))
         if self.expect_housing:

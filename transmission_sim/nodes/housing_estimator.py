@@ -1,10 +1,10 @@
 """housing_estimator: housing acceleration from the batched forces of step k (seed 000 eq. 4-6).
 
-Ports: inputs /driveline/state (step k: ``mesh_force_n`` [sample][mesh]) and, when the FRF set
-reads bearing components ``<bearing>_x|y|z``, /driveline/bearing_forces (step k:
-``force_n`` [sample][bearing][xyz]); output /housing/acceleration (step k, same stamp,
-[sample][channel]). Step k is processed once every input it needs has arrived (the two topics
-are joined on ``step``; each arrives in step order). The FRF set is the scenario's ``housing.frf``
+Ports: inputs /driveline/state (step k: ``mesh_force_n`` [sample][mesh]) when the FRF set reads
+gear meshes, /driveline/bearing_forces (step k: ``force_n`` [sample][bearing][xyz]) when it reads
+bearing components ``<bearing>_x|y|z``; output /housing/acceleration (step k, same stamp,
+[sample][channel]). Step k is processed once every input it needs has arrived (two topics are
+joined on ``step``; each arrives in step order). The FRF set is the scenario's ``housing.frf``
 file; the shipped ones are synthetic (their name says so and travels in ``frf_set``). The
 convolution is streaming (``model.housing.HousingEstimator``): its history carries over from step
 to step, so the output equals the offline convolution of the whole run and the ``simulate`` bag.
@@ -38,37 +38,46 @@ class HousingEstimatorNode(Node):
         if self.housing is None:
             raise ValueError("housing_estimator: the scenario has no housing.frf")
         self.sample_period_s = 1.0 / scenario.run.output_rate_hz
+        self.n_meshes = len(model.mesh_names)
         self.n_bearings = len(self.housing.bearing_map.bearing_names) if self.housing.bearing_map else 0
+        # only the topics the FRF set reads: a bearing-force set never decodes the large DrivelineState
+        self.needs = (("/driveline/state",) if self.housing.needs_mesh_forces else ()) + (
+            ("/driveline/bearing_forces",) if self.housing.needs_bearing_forces else ())
         self.received = 0
-        self.states: dict[int, Any] = {}  # step -> DrivelineState waiting for its bearing forces
-        self.bearings: dict[int, np.ndarray] = {}  # step -> bearing forces waiting for the state
+        self.parts: dict[int, dict[str, Any]] = {}  # step -> what has arrived of it
         self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,
                                  readers_parameter(self))
-        self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
-        if self.housing.bearing_map is not None:
+        if "/driveline/state" in self.needs:
+            self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
+        if "/driveline/bearing_forces" in self.needs:
             self.bearing_sub = self.create_subscription(BearingForces, "/driveline/bearing_forces",
                                                         self._on_bearings, STEP_QOS)
 
     def _on_state(self, msg: Any) -> None:
         self.received += 1
-        self.states[int(msg.step)] = msg
-        self._drain(int(msg.step))
+        self._arrived(int(msg.step), "/driveline/state", msg, convert.mesh_forces(msg))
 
     def _on_bearings(self, msg: Any) -> None:
         self.received += 1
         n = int(msg.samples_per_step)
-        self.bearings[int(msg.step)] = np.asarray(msg.force_n, dtype=np.float64).reshape(n, self.n_bearings, 3)
-        self._drain(int(msg.step))
+        forces = np.asarray(msg.force_n, dtype=np.float64).reshape(n, self.n_bearings, 3)
+        self._arrived(int(msg.step), "/driveline/bearing_forces", msg, forces)
 
-    def _drain(self, step: int) -> None:
-        """Process step ``step`` once its state (and bearing forces, with a geometry) are in."""
-        if step not in self.states or (self.housing.bearing_map is not None and step not in self.bearings):
+    def _arrived(self, step: int, topic: str, msg: Any, forces: np.ndarray) -> None:
+        """Process step ``step`` once every topic it needs has arrived (each arrives in step order)."""
+        parts = self.parts.setdefault(step, {})
+        parts[topic] = (msg, forces)
+        if len(parts) < len(self.needs):
             return
-        msg = self.states.pop(step)
-        forces = self.bearings.pop(step, None)
-        acc = self.housing.process(convert.mesh_forces(msg), forces)
+        del self.parts[step]
+        header_msg, first = parts[self.needs[0]]
+        n = first.shape[0]
+        mesh = parts["/driveline/state"][1] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
+        bearings = parts["/driveline/bearing_forces"][1] if "/driveline/bearing_forces" in parts else (
+            np.zeros((n, self.n_bearings, 3)) if self.n_bearings else None)
+        acc = self.housing.process(mesh, bearings)
         self.out.publish(convert.housing_acceleration_msg(
-            HousingAcceleration, step, convert.stamp_ns(msg.header.stamp), self.sample_period_s,
+            HousingAcceleration, step, convert.stamp_ns(header_msg.header.stamp), self.sample_period_s,
             tuple(self.housing.estimator.output_names), acc, self.housing.frf.name))
 
 

@@ -14,7 +14,11 @@ and one direction, the mesh frequency steps through ``start_hz, start_hz + step_
     3. acquire    the DTE (mesh displacement, 003 eq. 7) of every substep after skip_steps
                   (003: 5e4); ODTE RMS and peak-to-peak (003 eq. 8, analysis.odte)
 
-The first frequency starts from the static equilibrium at its speed. Because T_L balances T_D,
+The first frequency starts from the scenario's initial state at its speed (static equilibrium
+for the shipped scenarios). ``start = "rest"`` instead starts *every* frequency from the
+undeformed state (every angle 0: mesh and engaging clearance in the middle of their gaps, all
+bodies at the rigid speed): one independent run per frequency, whose attractor depends on the
+start-up transient, not on the neighbouring frequency. Because T_L balances T_D,
 the rigid-mode momentum is conserved exactly (``r_2 T_D - r_1 T_L = 0``), so no speed controller
 is needed and none damps the vibration; step 1 is the only speed change.
 
@@ -89,6 +93,7 @@ class SweepSettings:
     skip_steps: int = 50_000
     sample_every: int = 1
     chunk_steps: int = 10_000
+    start: Literal["continue", "rest"] = "continue"
 
     def __post_init__(self) -> None:
         if not (self.start_hz > 0 and self.step_hz > 0 and self.count >= 1):
@@ -97,6 +102,8 @@ class SweepSettings:
             raise StudyError(
                 f"sweep: need 0 <= skip_steps ({self.skip_steps}) < steps_per_frequency ({self.steps_per_frequency})"
             )
+        if self.start not in ("continue", "rest"):
+            raise StudyError(f"sweep: start must be 'continue' or 'rest', got {self.start!r}")
         if self.sample_every < 1 or self.chunk_steps < 1:
             raise StudyError("sweep: sample_every and chunk_steps must be >= 1")
 
@@ -294,7 +301,9 @@ def sweep_direction(
                     f"load torque to T_D * r_2 / r_1"
                 )
             sim.reset(init, step=sim.step_index)
-        else:
+        if settings.start == "rest":  # every frequency from the undeformed state at the rigid speed
+            sim.reset(InitialState(np.zeros(n), w * ratio), step=sim.step_index)
+        elif idx > 0:
             y = sim.state
             speed = y[n:]
             w_mean = float(inertia @ (ratio * speed) / (inertia @ ratio**2))  # momentum-weighted driver speed
