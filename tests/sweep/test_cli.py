@@ -66,6 +66,19 @@ def test_study_file_with_short_runs(tmp_path):
     assert (out / "plots" / "overall_rattle_index_sqrt_w.png").is_file()
 
 
+def test_several_studies_in_one_command_each_into_its_own_directory(tmp_path):
+    studies = ROOT / "config" / "studies"
+    result = subprocess.run(
+        _cmd("--study", str(studies / "seed004_td4_drag.yaml"), "--study", str(studies / "seed004_drag_x_hysteresis.yaml"),
+             "--duration", "0.02", "--set", "indices.skip_s=0.01", "--workers", "2", "--out", str(tmp_path / "both")),
+        cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    a = json.loads((tmp_path / "both" / "seed004_td4_drag" / "results.json").read_text())
+    b = json.loads((tmp_path / "both" / "seed004_drag_x_hysteresis" / "results.json").read_text())
+    assert a["counts"]["ok"] == 12 and b["counts"]["ok"] == 30   # 12 T_D4 values; 6 x 5 grid
+    assert a["name"] == "seed004_td4_drag" and b["name"] == "seed004_drag_x_hysteresis"
+
+
 def test_bad_input_exits_2_with_one_line(tmp_path):
     cases = [
         (_cmd(str(SCENARIO), "--set", "engine.mean_torque_nm=0:1", "--out", str(tmp_path / "a")),

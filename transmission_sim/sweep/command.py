@@ -6,6 +6,7 @@
                            --out DIR [--workers N] [--scheduler tcp://HOST:PORT] [--duration S]
                            [--seed N] [--retry-failed]
     transmission-sim sweep --study config/studies/FILE.yaml --out DIR [same options]
+    transmission-sim sweep --study A.yaml --study B.yaml --out DIR      # each into DIR/<study name>
 
 An existing ``--out`` of the same scenario is resumed: finished points are not recomputed.
 Errors are raised as :class:`~transmission_sim.sweep.errors.SweepError` (a ``ValueError``: exit 2).
@@ -37,7 +38,9 @@ class _Ordered(argparse.Action):
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the sweep arguments to a (sub)parser."""
     p.add_argument("scenario", nargs="?", help="scenario YAML (or give --study)")
-    p.add_argument("--study", help="study file (config/studies/*.yaml): scenario, parameters, mode, duration")
+    p.add_argument("--study", action="append",
+                   help="study file (config/studies/*.yaml): scenario, parameters, mode, duration; give it "
+                        "more than once to run several studies, each into DIR/<study name>")
     p.add_argument("--set", dest="params", action=_Ordered, const="set", metavar="PATH=VALUES",
                    help="swept parameter: a,b,c | start:stop:num | log:start:stop:num "
                         "(e.g. model.couplings.drag_unloaded.coefficient_nms_rad=log:1e-3:1e-1:5)")
@@ -64,10 +67,14 @@ def plan_from_args(args: argparse.Namespace) -> SweepPlan:
     """
     params = args.params or []
     seed: int | None
-    if args.study:
+    studies = args.study if isinstance(args.study, list) else ([args.study] if args.study else [])
+    if len(studies) > 1:
+        raise SweepError("plan_from_args: one --study at a time (run() loops over several)")
+    study = studies[0] if studies else None
+    if study:
         if args.scenario:
             raise SweepError("give either SCENARIO or --study, not both")
-        plan = load_study(args.study)
+        plan = load_study(study)
         fixed = dict(plan.fixed)
         axes = list(plan.axes)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
@@ -115,8 +122,13 @@ def run(args: argparse.Namespace) -> int:
     """Run the sweep; 0 when every point ran (failed points included), 130 when interrupted."""
     from transmission_sim.sweep.runner import run_sweep
 
-    plan = plan_from_args(args)
-    outcome = run_sweep(plan, Path(args.out), workers=args.workers, scheduler=args.scheduler,
-                        progress=sys.stderr, retry_failed=args.retry_failed)
-    print(outcome.to_text())
+    studies = args.study or [None]
+    plans = [plan_from_args(argparse.Namespace(**{**vars(args), "study": s})) for s in studies]  # all checked first
+    for plan in plans:
+        out = Path(args.out) if len(plans) == 1 else Path(args.out) / (plan.name or Path(plan.scenario).stem)
+        if len(plans) > 1:
+            print(f"study {plan.name}: {out}", flush=True)
+        outcome = run_sweep(plan, out, workers=args.workers, scheduler=args.scheduler,
+                            progress=sys.stderr, retry_failed=args.retry_failed)
+        print(outcome.to_text(), flush=True)
     return 0
