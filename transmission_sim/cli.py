@@ -100,6 +100,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     overrides = _overrides(args)
     scenario = load_scenario(args.scenario, overrides=overrides)
+    from transmission_sim.model import compile_scenario
+    from transmission_sim.model.setup import build_housing
+
+    build_housing(scenario, compile_scenario(scenario))  # FRF errors (file, item) before any node starts: exit 2
     try:
         summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
                             domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,

@@ -99,3 +99,15 @@ def test_streamed_bag_equals_offline_convolution_of_its_bearing_forces(tmp_path:
     offline = housing_acceleration(f.reshape(f.shape[0], -1), frf, names, 1.0 / scenario.run.output_rate_hz)
     assert np.max(np.abs(a)) > 1.0  # the shift schedule's preselection (0.13 s) moves the housing
     assert np.max(np.abs(a - offline)) <= 1e-9 * np.max(np.abs(offline))
+
+
+def test_run_refuses_a_missing_bearing_before_any_node_starts(tmp_path: Path) -> None:
+    frf_path = _frf_with_input(tmp_path, "Z_gone_z")
+    path = tmp_path / "scenario.yaml"
+    path.write_text(yaml.safe_dump({"base": str(UPSHIFT), "name": "broken", "housing": {"frf": str(frf_path)}}))
+    out = tmp_path / "bag"
+    res = subprocess.run([sys.executable, "-m", "transmission_sim.cli", "run", str(path), "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2, res.stderr
+    assert "inputs[3]" in res.stderr and "Z_gone" in res.stderr and str(frf_path) in res.stderr
+    assert not out.exists() and not (tmp_path / "bag.logs").exists()
