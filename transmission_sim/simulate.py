@@ -72,7 +72,7 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
     housing = build_housing(scenario, model)  # None without housing.frf
     step_ns = int(round(run.exchange_step_s * NS_PER_S))
     n_steps = int(round(run.duration_s / run.exchange_step_s))
-    bmap = bearing_map_of(model)  # bearing reactions (000 eq. 2-3) when the model has a geometry
+    bmap = housing.bearing_map if housing is not None else bearing_map_of(model)  # 000 eq. 2-3, with a geometry
     check = Actuation(model)  # every command validated before anything is written (ModelError)
     for k in range(n_steps if loop is None else 0):  # closed-loop commands are checked by each step
         check.update(command_at(k, k * step_ns / NS_PER_S), k)

@@ -191,7 +191,7 @@ class FrfSet:
         description: free text.
         source: where the numbers come from (free text, may be empty).
         file: the file it was loaded from (``<memory>`` if built from a mapping).
-        inputs: force input names (gear-mesh names), file order.
+        inputs: force input names (gear meshes or ``<bearing>_x|y|z``), file order.
         outputs: acceleration channel names, file order.
         paths: ``paths[o][i]`` is the path from ``inputs[i]`` to ``outputs[o]``.
     """

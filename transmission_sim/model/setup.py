@@ -21,7 +21,7 @@ from .compile import CompiledModel, compile_model
 from .housing import HousingError, HousingEstimator, force_columns, force_input_names, load_frf_set
 from .simulator import Simulator
 
-__all__ = ["HousingChannel", "build_housing", "build_simulator", "compile_scenario"]
+__all__ = ["HousingChannel", "build_housing", "build_simulator", "compile_scenario", "frf_reads"]
 
 
 def compile_scenario(scenario: Any) -> CompiledModel:
@@ -61,6 +61,13 @@ class HousingChannel:
         return self.estimator.process(force_columns(mesh_force_n, bearing_force_n))
 
 
+def frf_reads(frf: Any, mesh_names: tuple[str, ...]) -> tuple[bool, bool]:
+    """(reads gear-mesh forces, reads bearing components) of an FRF set: its inputs that name a mesh
+    of the model, and the others (``<bearing>_x|y|z``; :func:`build_housing` checks they exist)."""
+    meshes = set(mesh_names)
+    return any(i in meshes for i in frf.inputs), any(i not in meshes for i in frf.inputs)
+
+
 def build_housing(scenario: Any, model: CompiledModel) -> HousingChannel | None:
     """The housing estimator of ``scenario`` (None without ``housing.frf``).
 
@@ -75,7 +82,5 @@ def build_housing(scenario: Any, model: CompiledModel) -> HousingChannel | None:
     names = force_input_names(model.mesh_names, bmap.bearing_names if bmap is not None else ())
     run = scenario.run
     est = HousingEstimator(frf, names, 1.0 / run.output_rate_hz, block_samples=run.samples_per_step)
-    used = set(est.used_inputs)
-    n_mesh = len(model.mesh_names)
-    return HousingChannel(frf, est, bmap, needs_mesh_forces=bool(used & set(names[:n_mesh])),
-                          needs_bearing_forces=bool(used & set(names[n_mesh:])))
+    reads_mesh, reads_bearings = frf_reads(frf, model.mesh_names)
+    return HousingChannel(frf, est, bmap, needs_mesh_forces=reads_mesh, needs_bearing_forces=reads_bearings)

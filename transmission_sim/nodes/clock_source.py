@@ -51,9 +51,6 @@ class ClockDrivenSource(Node):
             return
         assert self.make is not None
         self.received += 1
-        if self.lead_steps == 0:
-            self.out.publish(self.make(step, t_ns))
-            return
         for s in steps_to_publish(self.published, step, self.lead_steps, self.n_steps):
             self.out.publish(self.make(s, s * self.step_ns))
             self.published = s

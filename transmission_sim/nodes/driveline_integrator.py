@@ -61,7 +61,8 @@ from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
                                             run_node, spin_until)
 from transmission_sim.model.bearings import bearing_map_of, step_bearing_forces
-from transmission_sim.model.setup import build_housing
+from transmission_sim.model.housing import load_frf_set
+from transmission_sim.model.setup import frf_reads
 from transmission_sim_msgs.msg import BearingForces, DrivelineState, EngineExcitation, HousingAcceleration, TcuCommand
 
 GC_EVERY_STEPS = 50
@@ -97,10 +98,12 @@ class DrivelineIntegrator(Node):
         self.model = compile_scenario(self.scenario)
         self.sim = build_simulator(self.scenario, self.model)
         self.bearing_map = bearing_map_of(self.model)  # None without a geometry: no bearing forces
-        housing = build_housing(self.scenario, self.model) if self.expect_housing else None
         # which of our outputs the housing estimator subscribes to (what its FRF set reads)
-        self.housing_reads = (("/driveline/state",) if housing is not None and housing.needs_mesh_forces else ()) + (
-            ("/driveline/bearing_forces",) if housing is not None and housing.needs_bearing_forces else ())
+        reads_mesh = reads_bearings = False
+        if self.expect_housing and self.scenario.housing.frf is not None:
+            reads_mesh, reads_bearings = frf_reads(load_frf_set(self.scenario.housing.frf), self.model.mesh_names)
+        self.housing_reads = (("/driveline/state",) if reads_mesh else ()) + (
+            ("/driveline/bearing_forces",) if reads_bearings else ())
         self.step_ns = int(round(run.exchange_step_s * convert.NS_PER_S))
         self.n_steps = int(round(run.duration_s / run.exchange_step_s))
         self.timeout_s = float(run.lockstep_timeout_s)
