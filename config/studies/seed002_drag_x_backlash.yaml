@@ -1,10 +1,11 @@
 # Seed 002 (Section 3.3, Figure 19) on the 1st-gear bench model, 5th gear pair as in the paper:
-# 6 x 6 map of the 5th pair's rattle index and power loss over the drag-torque scale of the 5th idle wheel (0.25-4 x, A = 150 rad/s^2) and half backlash
-# (10-200 um, log). 1.5 s runs, indices after 0.5 s (as seed002_viscosity_x_backlash.yaml). 36 points.
+# 6 x 6 map of the 5th pair's rattle index and power loss over the drag-torque scale of the 5th
+# idle wheel (0.25-8 x, A = 150 rad/s^2; the rattle threshold T_d = I_5 alpha_wheel is at ~3.0 x)
+# and half backlash (10-200 um, log). 1.5 s runs, indices after 0.5 s (as seed002_viscosity_x_backlash.yaml). 36 points.
 #   tools/ros_env.sh transmission-sim sweep --study config/studies/seed002_drag_x_backlash.yaml --out /tmp/seed002_drag_x_backlash
 name: seed002_drag_x_backlash
 description: >-
-  Seed 002, 1st gear bench: 6 x 6 map of the 5th pair's rattle index and power loss over the drag-torque scale of the 5th idle wheel (0.25-4 x, A = 150 rad/s^2) and half backlash (10-200 um, log), 002 Figure 19.
+  Seed 002, 1st gear bench: 6 x 6 map of the 5th pair's rattle index and power loss over the drag-torque scale of the 5th idle wheel (0.25-8 x, threshold T_d = I_5 alpha_wheel at ~3.0 x; A = 150 rad/s^2) and half backlash (10-200 um, log), 002 Figure 19.
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
 duration_s: 1.5
@@ -14,8 +15,8 @@ set:
   engine.ramp.to_scale: 0.1
 parameters:
   - path: model.couplings.drag_5.scale
-    values: [0.25, 0.435, 0.758, 1.32, 2.3, 4.0]   # ~log spaced
+    values: [0.25, 0.5, 1.0, 2.0, 4.0, 8.0]   # x2 steps
     linked:   # both drags of the 5th idle wheel (002 eq. 10-15)
-      model.couplings.drag_5_churning.scale: [0.25, 0.435, 0.758, 1.32, 2.3, 4.0]
+      model.couplings.drag_5_churning.scale: [0.25, 0.5, 1.0, 2.0, 4.0, 8.0]
   - path: model.couplings.gear_5.half_backlash_m
     values: "log:1e-5:2e-4:6"
