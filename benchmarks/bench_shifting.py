@@ -63,7 +63,7 @@ def _nodes(duration_s: float, domain_id: int | None) -> dict:
         integ_file = out / "logs" / "integrator_summary.json"
         integ = json.loads(integ_file.read_text()) if integ_file.exists() else {}
     return {"steps": summary.steps, "real_time_factor": summary.real_time_factor,
-            "steady_real_time_factor": summary.steady_real_time_factor, "first_step_wall_s": summary.first_step_wall_s,
+            "connect_wall_s": summary.connect_wall_s,
             "launcher_total_s": total,
             "input_wait_s": integ.get("input_wait_s"), "rejected_commands": integ.get("rejected_commands"),
             "peak_rss_mb": summary.peak_rss_mb}
@@ -89,7 +89,5 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
     rtfs = sorted(r["real_time_factor"] for r in runs)
     res.rows.append(Row("dct_upshift all nodes real-time factor, median run", rtfs[len(rtfs) // 2], "-"))
     res.rows.append(Row("dct_upshift all nodes real-time factor, worst run", rtfs[0], "-"))
-    res.rows.append(Row("dct_upshift all nodes, steps 1..N of the best run (step 0 = DDS start-up)",
-                        nodes["steady_real_time_factor"], "-"))
     res.rows.extend(Row(**r) for r in sweep["rows"])
     return res

@@ -52,8 +52,7 @@ class RunSummary:
     message_counts: dict[str, int]
     domain_id: int
     interrupted: bool = False
-    first_step_wall_s: float = 0.0  # step 0 includes the last DDS discovery between the nodes
-    steady_real_time_factor: float = 0.0  # from the end of step 0 to the end
+    connect_wall_s: float = 0.0  # lockstep: from the start to step 0's inputs held (the end of DDS discovery)
     realtime: dict[str, Any] = field(default_factory=dict)  # pacing counters of a realtime run
     failures: list[str] = field(default_factory=list)
     peak_rss_mb: dict[str, float] = field(default_factory=dict)
@@ -63,9 +62,8 @@ class RunSummary:
             f"steps            {self.steps}",
             f"sim time         {self.sim_time_s:.3f} s",
             f"wall time        {self.wall_time_s:.3f} s (stepping loop"
-            + (")" if self.realtime else f"; step 0 took {self.first_step_wall_s:.3f} s)"),
-            f"real-time factor {self.real_time_factor:.3f}"
-            + ("" if self.realtime else f" (steps 1..N: {self.steady_real_time_factor:.3f})"),
+            + (")" if self.realtime else f", after the nodes connected in {self.connect_wall_s:.3f} s)"),
+            f"real-time factor {self.real_time_factor:.3f}",
             f"ROS_DOMAIN_ID    {self.domain_id}",
             f"bag              {self.bag_path}",
         ]
@@ -173,8 +171,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
               foxglove_port: int | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
-    ``realtime`` paces the integrator on the wall clock (``late_policy``, ``rt_priority``, ``cpu``:
-    see nodes/driveline_integrator.py). ``foxglove_port`` starts the Foxglove bridge
+    ``realtime`` paces the integrator on the wall clock (``late_policy``); ``rt_priority`` and ``cpu``
+    set the integrator's scheduling in both modes (see nodes/driveline_integrator.py). ``foxglove_port`` starts the Foxglove bridge
     (inspect/foxglove_bridge.py, WebSocket on 127.0.0.1) once the stepping has started, so it is
     never taken for one of the lockstep peers; its exit is not a run failure, and it is stopped
     first. ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
@@ -289,8 +287,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         sim_time_s=float(integ.get("sim_time_s", 0.0)),
         wall_time_s=float(integ.get("wall_time_s", time.monotonic() - t_start)),
         real_time_factor=float(integ.get("real_time_factor", 0.0)),
-        first_step_wall_s=float(integ.get("first_step_wall_s", 0.0)),
-        steady_real_time_factor=float(integ.get("steady_real_time_factor", 0.0)),
+        connect_wall_s=float(integ.get("connect_wall_s", 0.0)),
         realtime={k: integ[k] for k in ("overruns", "dropped_deadlines", "jitter_p50_ms", "jitter_p99_ms",
                                         "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,

@@ -10,25 +10,14 @@ paced one.
 from __future__ import annotations
 
 import math
-import struct
 from collections import deque
 from dataclasses import dataclass
+
+from transmission_sim.bag.cdr import stamp_ns as cdr_stamp_ns
 
 __all__ = ["RateMeter", "RateStats", "cdr_stamp_ns"]
 
 _NS = 1_000_000_000
-_TIME = struct.Struct("<iI")
-
-
-def cdr_stamp_ns(data: bytes) -> int | None:
-    """Stamp (ns) of a little-endian CDR message whose first field is a Time or a Header.
-
-    Returns None for big-endian data or a buffer too short to hold a stamp.
-    """
-    if len(data) < 12 or data[1] not in (0x01, 0x03):  # CDR_LE / PL_CDR_LE encapsulation
-        return None
-    sec, nanosec = _TIME.unpack_from(data, 4)
-    return sec * _NS + nanosec
 
 
 @dataclass(frozen=True)

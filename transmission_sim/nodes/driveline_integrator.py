@@ -28,8 +28,11 @@ is published then. The schedule-driven sources publish ahead of /clock (``lead_s
 nodes/clock_source.py), so step k uses the message of step k of each, else the newest one before
 it (counted late for that topic); an external TCU's newest command is used whatever its step
 (late when older than step k-1). A topic with nothing for 1 s of wall time is reported silent on
-/diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
-``cpu`` >= 0 pins the process; the log says when the OS refuses. Counters (real-time factor,
+/diagnostics (level WARN).
+
+In both modes ``rt_priority`` > 0 asks for SCHED_FIFO and ``cpu`` >= 0 pins the process; the log
+says when the OS refuses (lockstep: the integrator is the exchange's critical path, see
+``_request_scheduling``). Counters (real-time factor,
 overruns, dropped deadlines, late inputs per topic, jitter p50/p99/max) go to /diagnostics about
 once a second and into the summary.
 
@@ -53,6 +56,7 @@ from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
 
+from transmission_sim.bag import cdr
 from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
@@ -121,7 +125,9 @@ class DrivelineIntegrator(Node):
         self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
         self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS)
         self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS)
-        self.housing_sub = self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing, STEP_QOS)
+        # flow control only: raw, so that only the step is read (no deserialization per step)
+        self.housing_sub = self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing,
+                                                    STEP_QOS, raw=True)
 
     # callbacks take one argument (EventsExecutor, rclpy 7.1.6)
     def _on_excitation(self, msg: Any) -> None:
@@ -132,8 +138,10 @@ class DrivelineIntegrator(Node):
         self.command[int(msg.step)] = msg
         self.arrival["/tcu/command"] = time.monotonic()
 
-    def _on_housing(self, msg: Any) -> None:
-        self.housing_done = max(self.housing_done, int(msg.step))
+    def _on_housing(self, data: bytes) -> None:
+        step = cdr.step(data)
+        if step is not None:
+            self.housing_done = max(self.housing_done, step)
 
     def missing_peers(self) -> list[str]:
         """Peers (by node name) not yet matched on each topic, in words, for the start-up wait.
@@ -171,6 +179,17 @@ class DrivelineIntegrator(Node):
                 missing.append(f"{topic}: {kind} {name} missing")
         return missing
 
+    def _missing(self, step: int) -> list[str]:
+        """The input topics step ``step`` still waits for."""
+        silent = []
+        if step not in self.excitation:
+            silent.append("/engine/excitation")
+        if step not in self.command:
+            silent.append("/tcu/command")
+        if self.expect_housing and self.housing_done < step - self.housing_window:
+            silent.append("/housing/acceleration")
+        return silent
+
     def wait_for(self, executor: Any, step: int) -> None:
         """Spin until the inputs of ``step`` are held; raise LockstepTimeout naming silent topics."""
         def ready() -> bool:
@@ -181,13 +200,7 @@ class DrivelineIntegrator(Node):
         if not spin_until(executor, self.stop, ready, self.timeout_s, poll_s=0.01):
             if self.stop.is_set:
                 return
-            silent = []
-            if step not in self.excitation:
-                silent.append("/engine/excitation")
-            if step not in self.command:
-                silent.append("/tcu/command")
-            if self.expect_housing and self.housing_done < step - self.housing_window:
-                silent.append("/housing/acceleration")
+            silent = self._missing(step)
             raise LockstepTimeout(
                 f"lockstep step {step}: no message for step {step} on {', '.join(silent)} "
                 f"within {self.timeout_s:g} s (run.lockstep_timeout_s)")
@@ -202,6 +215,7 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         raise LockstepTimeout("start-up: " + "; ".join(node.missing_peers())
                               + f" after {node.startup_timeout_s:g} s")
     log.info(f"{node.mode} start: {node.n_steps} steps of {node.step_ns} ns")
+    _request_scheduling(node)
     summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
     if node.expect_housing and summary["steps"] == node.n_steps:
         spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
@@ -232,10 +246,12 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> 
 
 
 def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
-    """The lockstep exchange (module docstring); returns the summary counters."""
-    t_start = time.monotonic()
-    next_diag = t_start + 1.0
-    first_step_s = 0.0  # wall time of step 0: mostly DDS matching of the sources with the recorder
+    """The lockstep exchange (module docstring); returns the summary counters.
+
+    The stepping clock starts once step 0's inputs are held: each source holds its messages until
+    it is matched with all of its readers, so the wait for them is the rest of the DDS discovery
+    (0.04-1.9 s on the development VM), reported as ``connect_wall_s``, not stepping time.
+    """
     done = 0
     announced = 0  # /clock has been published for every step < announced
 
@@ -246,6 +262,13 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             announced += 1
 
     announce(node.lookahead)
+    t_connect = time.monotonic()
+    if node.n_steps:
+        node.wait_for(executor, 0)
+    t_start = time.monotonic()
+    connect_s = t_start - t_connect
+    node.input_wait_s = 0.0
+    next_diag = t_start + 1.0
     for k in range(node.n_steps):
         if stop.is_set:
             break
@@ -258,8 +281,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         done = k + 1
         now = time.monotonic()
         if k == 0:
-            first_step_s = now - t_start
-            node.get_logger().info(f"first step done after {first_step_s:.3f} s")
+            node.get_logger().info(f"peers connected after {connect_s:.3f} s, first step done")
         if now >= next_diag:
             next_diag = now + 1.0
             wall = now - t_start
@@ -270,13 +292,17 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     wall = time.monotonic() - t_start
     sim_s = done * node.step_ns / convert.NS_PER_S
     return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
-            "real_time_factor": sim_s / wall if wall > 0 else 0.0, "first_step_wall_s": first_step_s,
-            "steady_real_time_factor": ((done - 1) * node.step_ns / convert.NS_PER_S) / (wall - first_step_s)
-            if done > 1 and wall > first_step_s else 0.0}
+            "real_time_factor": sim_s / wall if wall > 0 else 0.0, "connect_wall_s": connect_s}
 
 
-def _request_realtime(node: DrivelineIntegrator) -> None:
-    """SCHED_FIFO and CPU pinning when asked for; say in the log what the OS refused."""
+def _request_scheduling(node: DrivelineIntegrator) -> None:
+    """SCHED_FIFO and CPU pinning when asked for, in both modes; say in the log what the OS refused.
+
+    Lockstep too: the integrator is the critical path of the exchange (every other node works on
+    its outputs in batches), and the other four processes preempting it on a 2-CPU machine cost
+    about a fifth of the lockstep speed (DCT upshift all nodes: RTF 0.81-1.01 without, 1.02-1.27
+    with, three interleaved pairs). It changes no number: lockstep results do not depend on timing.
+    """
     log = node.get_logger()
     if node.cpu >= 0:
         try:
@@ -296,7 +322,6 @@ def _request_realtime(node: DrivelineIntegrator) -> None:
 
 def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
     """Wall-clock paced stepping with held inputs (module docstring); returns the summary counters."""
-    _request_realtime(node)
     period_s = node.step_ns / convert.NS_PER_S
     pacer = RealtimePacer(period_s, node.n_steps, node.late_policy)  # type: ignore[arg-type]
     late = {"/engine/excitation": 0, "/tcu/command": 0}

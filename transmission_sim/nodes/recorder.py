@@ -15,23 +15,18 @@ exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated)
 from __future__ import annotations
 
 import json
-import struct
 import sys
 from typing import Any
 
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from transmission_sim.bag import TOPICS, BagWriter
+from transmission_sim.bag import TOPICS, BagWriter, cdr
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import StopFlag, run_node, spin_batched
 from transmission_sim_msgs.msg import (BearingForces, DrivelineState, EngineExcitation,
                                        HousingAcceleration, TcuCommand)
 from diagnostic_msgs.msg import DiagnosticArray
-
-_NS = 1_000_000_000
-_TIME = struct.Struct("<iI")  # builtin_interfaces/Time right after the 4-byte CDR header
-_STEP_OFFSET = 4 + 8  # Header.stamp, then frame_id (uint32 length + bytes, padded), then uint64 step
 
 CLASSES = {
     "/clock": Clock,
@@ -42,21 +37,6 @@ CLASSES = {
     "/housing/acceleration": HousingAcceleration,
     "/diagnostics": DiagnosticArray,
 }
-
-
-def cdr_stamp_ns(data: bytes) -> int:
-    """Sim time (ns) of a serialized message whose first field is a Time or a Header (little endian CDR)."""
-    sec, nanosec = _TIME.unpack_from(data, 4)
-    return sec * _NS + nanosec
-
-
-def cdr_step(data: bytes) -> int:
-    """``step`` of a serialized msg_defs message: the uint64 after the Header (frame_id string)."""
-    (n,) = struct.unpack_from("<I", data, _STEP_OFFSET)
-    offset = _STEP_OFFSET + 4 + n
-    offset += (-(offset - 4)) % 8  # CDR aligns uint64 to 8 relative to the encapsulation end
-    (step,) = struct.unpack_from("<Q", data, offset)
-    return int(step)
 
 
 class Recorder(Node):
@@ -88,9 +68,13 @@ class Recorder(Node):
             self.received += 1
             if self.writer.finalized:
                 return
-            self.writer.write(topic, cdr_stamp_ns(data), data)
+            stamp = cdr.stamp_ns(data)
+            if stamp is None:  # not little-endian CDR: no sim time to file it under
+                self.get_logger().error(f"{topic}: a message that is not little-endian CDR was not recorded")
+                return
+            self.writer.write(topic, stamp, data)
             if track:
-                self.last_step[topic] = max(self.last_step[topic], cdr_step(data))
+                self.last_step[topic] = max(self.last_step[topic], cdr.step(data) or 0)
         return on_message
 
     def complete(self) -> bool:
