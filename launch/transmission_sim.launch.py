@@ -57,7 +57,7 @@ def _nodes(context, *_args, **_kwargs):
                             parameters=[source]))
     actions.append(Node(package="transmission_sim", executable="driveline_integrator", name="driveline_integrator",
                         parameters=[{**common, "mode": mode, "housing": with_housing, "recorder": record,
-                                     "rt_priority": DEFAULT_RT_PRIORITY}]))
+                                     **({"rt_priority": DEFAULT_RT_PRIORITY} if mode == "realtime" else {})}]))
     return actions
 
 

@@ -194,9 +194,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--late-policy", choices=("catch_up", "drop"), default="catch_up",
                    help="realtime: a late step catches up (keep absolute deadlines) or drops the missed deadlines")
     p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY,
-                   help=f"SCHED_FIFO priority of the integrator, lockstep and realtime (default {DEFAULT_RT_PRIORITY}; "
-                        "0 = normal scheduling; the log says when the OS refuses)")
-    p.add_argument("--cpu", type=int, default=-1, help="pin the integrator to this CPU (-1 = no pinning)")
+                   help=f"realtime: SCHED_FIFO priority of the integrator (default {DEFAULT_RT_PRIORITY}; 0 = normal "
+                        "scheduling; the log says when the OS refuses)")
+    p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
     p.add_argument("--foxglove", action="store_true",
                    help="also serve the topics to Foxglove (WebSocket on 127.0.0.1, see docs/live_inspection.md)")
     p.add_argument("--foxglove-port", type=int, default=8765, help="port of the Foxglove WebSocket server (default 8765)")

@@ -35,6 +35,13 @@ from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_p
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "tcu_controller",
               "driveline_integrator")
 INTEGRATOR = "driveline_integrator"
+LOCKSTEP_HELPER_NICE = 10
+"""Lockstep: the nice value of every node but the integrator. The integrator is the critical path
+of the exchange (the others work on its outputs in batches); on 2 CPUs the other four processes
+preempting it cost about a fifth of the lockstep speed (DCT upshift, all nodes: RTF 0.93-1.20 at
+nice 5, 1.13-1.47 at 10, 1.10-1.32 at 15, four runs each). A lower priority needs no privilege and,
+unlike SCHED_FIFO for the integrator (which starved tools that join later: the Foxglove bridge got
+no frame in 20 s), leaves a CPU share to ``topics``, ``echo`` and the bridge."""
 
 
 class RunError(RuntimeError):
@@ -135,6 +142,15 @@ def _bag_counts(bag: Path) -> dict[str, int]:
         return {topic: count for topic, (_, count) in reader.topics().items()}
 
 
+def lower_priority(pid: int, nice: int) -> None:
+    """Set the nice value of a just-started process (its main thread; the threads it starts later
+    inherit it). Best effort: a refusal only costs speed."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, nice)
+    except OSError:
+        pass
+
+
 def peak_rss_mb(pid: int) -> float | None:
     """Peak resident set size (VmHWM) of a live process, MB; None once it is gone."""
     try:
@@ -171,8 +187,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
               foxglove_port: int | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
-    ``realtime`` paces the integrator on the wall clock (``late_policy``); ``rt_priority`` and ``cpu``
-    set the integrator's scheduling in both modes (see nodes/driveline_integrator.py). ``foxglove_port`` starts the Foxglove bridge
+    ``realtime`` paces the integrator on the wall clock (``late_policy``, ``rt_priority``, ``cpu``:
+    see nodes/driveline_integrator.py). In lockstep every node but the integrator runs at nice
+    ``LOCKSTEP_HELPER_NICE``. ``foxglove_port`` starts the Foxglove bridge
     (inspect/foxglove_bridge.py, WebSocket on 127.0.0.1) once the stepping has started, so it is
     never taken for one of the lockstep peers; its exit is not a run failure, and it is stopped
     first. ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
@@ -216,6 +233,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
             procs[name] = subprocess.Popen(
                 node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),
                 stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
+            if not realtime and name != INTEGRATOR:
+                lower_priority(procs[name].pid, LOCKSTEP_HELPER_NICE)
             if name == "recorder":
                 _wait_for(lambda: out.exists() or procs["recorder"].poll() is not None, 30.0)
         killed = dict(kill_after_s or {})

@@ -41,7 +41,8 @@ def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
         deadline = time.monotonic() + 60  # start-up (imports, discovery) under load
         while time.monotonic() < deadline and b"readers matched" not in tcu_log.read_bytes():
             time.sleep(0.1)
-        assert b"readers matched" in tcu_log.read_bytes(), "the external TCU never matched its readers"
+        assert b"readers matched" in tcu_log.read_bytes(), (
+            f"the external TCU never matched its readers; its log: {tcu_log.read_text()!r}")
         time.sleep(2.0)  # it publishes for 2 s
         tcu.send_signal(signal.SIGKILL)
         tcu.wait()

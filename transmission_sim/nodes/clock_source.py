@@ -42,6 +42,7 @@ class ClockDrivenSource(Node):
         self.make: Callable[[int, int], Any] | None = None
         self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
         self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
+        self.get_logger().info(f"up: {topic} answers /clock (lead {self.lead_steps} steps)")
 
     def _on_clock(self, msg: Any) -> None:
         t_ns = convert.stamp_ns(msg.clock)

@@ -28,11 +28,8 @@ is published then. The schedule-driven sources publish ahead of /clock (``lead_s
 nodes/clock_source.py), so step k uses the message of step k of each, else the newest one before
 it (counted late for that topic); an external TCU's newest command is used whatever its step
 (late when older than step k-1). A topic with nothing for 1 s of wall time is reported silent on
-/diagnostics (level WARN).
-
-In both modes ``rt_priority`` > 0 asks for SCHED_FIFO and ``cpu`` >= 0 pins the process; the log
-says when the OS refuses (lockstep: the integrator is the exchange's critical path, see
-``_request_scheduling``). Counters (real-time factor,
+/diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
+``cpu`` >= 0 pins the process; the log says when the OS refuses. Counters (real-time factor,
 overruns, dropped deadlines, late inputs per topic, jitter p50/p99/max) go to /diagnostics about
 once a second and into the summary.
 
@@ -215,7 +212,6 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         raise LockstepTimeout("start-up: " + "; ".join(node.missing_peers())
                               + f" after {node.startup_timeout_s:g} s")
     log.info(f"{node.mode} start: {node.n_steps} steps of {node.step_ns} ns")
-    _request_scheduling(node)
     summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
     if node.expect_housing and summary["steps"] == node.n_steps:
         spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
@@ -295,13 +291,13 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             "real_time_factor": sim_s / wall if wall > 0 else 0.0, "connect_wall_s": connect_s}
 
 
-def _request_scheduling(node: DrivelineIntegrator) -> None:
-    """SCHED_FIFO and CPU pinning when asked for, in both modes; say in the log what the OS refused.
+def _request_realtime(node: DrivelineIntegrator) -> None:
+    """Realtime: SCHED_FIFO and CPU pinning when asked for; say in the log what the OS refused.
 
-    Lockstep too: the integrator is the critical path of the exchange (every other node works on
-    its outputs in batches), and the other four processes preempting it on a 2-CPU machine cost
-    about a fifth of the lockstep speed (DCT upshift all nodes: RTF 0.81-1.01 without, 1.02-1.27
-    with, three interleaved pairs). It changes no number: lockstep results do not depend on timing.
+    Not in lockstep: there the integrator never waits for a deadline, so at SCHED_FIFO it holds a
+    CPU for the whole run, and a tool that joins later (``topics``, ``echo``, the Foxglove bridge)
+    was not served within 20 s on 2 CPUs. The launcher lowers the other nodes' priority instead
+    (launcher.LOCKSTEP_HELPER_NICE).
     """
     log = node.get_logger()
     if node.cpu >= 0:
@@ -322,6 +318,7 @@ def _request_scheduling(node: DrivelineIntegrator) -> None:
 
 def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
     """Wall-clock paced stepping with held inputs (module docstring); returns the summary counters."""
+    _request_realtime(node)
     period_s = node.step_ns / convert.NS_PER_S
     pacer = RealtimePacer(period_s, node.n_steps, node.late_policy)  # type: ignore[arg-type]
     late = {"/engine/excitation": 0, "/tcu/command": 0}

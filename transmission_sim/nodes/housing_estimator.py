@@ -8,7 +8,9 @@ joined on ``step``; each arrives in step order). The FRF set is the scenario's `
 file; the shipped ones are synthetic (their name says so and travels in ``frf_set``). The
 convolution is streaming (``model.housing.HousingEstimator``): its history carries over from step
 to step, so the output equals the offline convolution of the whole run and the ``simulate`` bag.
-Messages are held back until every node named in ``readers`` is matched (parameter, default
+The steps completed in one batch of messages (``runtime.spin_batched``) are convolved in one call
+(the streaming convolution does not depend on how the samples are split) and published one
+message per step. Messages are held back until every node named in ``readers`` is matched (parameter, default
 "driveline_integrator,recorder").
 """
 
@@ -45,6 +47,7 @@ class HousingEstimatorNode(Node):
             ("/driveline/bearing_forces",) if self.housing.needs_bearing_forces else ())
         self.received = 0
         self.parts: dict[int, dict[str, Any]] = {}  # step -> what has arrived of it
+        self.complete: list[tuple[int, int, np.ndarray, np.ndarray | None]] = []  # (step, stamp ns, mesh, bearings)
         self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,
                                  readers_parameter(self))
         if "/driveline/state" in self.needs:
@@ -64,7 +67,7 @@ class HousingEstimatorNode(Node):
         self._arrived(int(msg.step), "/driveline/bearing_forces", msg, forces)
 
     def _arrived(self, step: int, topic: str, msg: Any, forces: np.ndarray) -> None:
-        """Process step ``step`` once every topic it needs has arrived (each arrives in step order)."""
+        """Queue step ``step`` once every topic it needs has arrived (each arrives in step order)."""
         parts = self.parts.setdefault(step, {})
         parts[topic] = (msg, forces)
         if len(parts) < len(self.needs):
@@ -75,14 +78,29 @@ class HousingEstimatorNode(Node):
         mesh = parts["/driveline/state"][1] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
         bearings = parts["/driveline/bearing_forces"][1] if "/driveline/bearing_forces" in parts else (
             np.zeros((n, self.n_bearings, 3)) if self.n_bearings else None)
-        acc = self.housing.process(mesh, bearings)
-        self.out.publish(convert.housing_acceleration_msg(
-            HousingAcceleration, step, convert.stamp_ns(header_msg.header.stamp), self.sample_period_s,
-            tuple(self.housing.estimator.output_names), acc, self.housing.frf.name))
+        self.complete.append((step, convert.stamp_ns(header_msg.header.stamp), mesh, bearings))
+
+    def flush(self) -> None:
+        """Convolve the queued steps in one call, publish one message per step, send what is held."""
+        if self.complete:
+            steps = self.complete
+            self.complete = []
+            mesh = np.concatenate([s[2] for s in steps])
+            bearings = np.concatenate([s[3] for s in steps]) if steps[0][3] is not None else None
+            acc = self.housing.process(mesh, bearings)
+            names = tuple(self.housing.estimator.output_names)
+            start = 0
+            for step, stamp, m, _ in steps:
+                n = m.shape[0]
+                self.out.publish(convert.housing_acceleration_msg(
+                    HousingAcceleration, step, stamp, self.sample_period_s, names, acc[start:start + n],
+                    self.housing.frf.name))
+                start += n
+        self.out.flush()
 
 
 def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
-    spin_batched(executor, stop, lambda: node.received, after=node.out.flush)
+    spin_batched(executor, stop, lambda: node.received, after=node.flush)
 
 
 def main(args: list[str] | None = None) -> None:

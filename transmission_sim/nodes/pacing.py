@@ -22,10 +22,9 @@ from typing import Any, Literal
 import numpy as np
 
 DEFAULT_RT_PRIORITY = 50
-"""SCHED_FIFO priority asked for the integrator, realtime and lockstep (0: normal scheduling).
-Without it the other four processes take its core often enough to make most 1 ms realtime steps
-late on 2 CPUs (benchmark realtime, default scenario: overruns 73 % at priority 0), and lockstep
-runs about a fifth slower (nodes/driveline_integrator.py ``_request_scheduling``)."""
+"""Realtime: SCHED_FIFO priority asked for the integrator (0: normal scheduling). Without it the
+other four processes take its core often enough to make most 1 ms steps late on 2 CPUs
+(benchmark realtime, default scenario: overruns 73 % at priority 0)."""
 
 REALTIME_LEAD_STEPS = 20
 """Realtime: the schedule-driven sources publish this many steps ahead of /clock (20 ms at 1 ms), more
