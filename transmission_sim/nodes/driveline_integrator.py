@@ -263,7 +263,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         node.wait_for(executor, 0)
     t_start = time.monotonic()
     connect_s = t_start - t_connect
-    node.input_wait_s = 0.0
+    node.input_wait_s = 0.0  # the wait for step 0 is start-up, not an input wait of the stepping
     next_diag = t_start + 1.0
     for k in range(node.n_steps):
         if stop.is_set:

@@ -9,9 +9,9 @@ file; the shipped ones are synthetic (their name says so and travels in ``frf_se
 convolution is streaming (``model.housing.HousingEstimator``): its history carries over from step
 to step, so the output equals the offline convolution of the whole run and the ``simulate`` bag.
 The steps completed in one batch of messages (``runtime.spin_batched``) are convolved in one call
-(the streaming convolution does not depend on how the samples are split) and published one
-message per step. Messages are held back until every node named in ``readers`` is matched (parameter, default
-"driveline_integrator,recorder").
+(the streaming convolution gives the same bits however the samples are split) and published one
+message per step. Messages are held back until every node named in ``readers`` is matched
+(parameter, default "driveline_integrator,recorder").
 """
 
 from __future__ import annotations
