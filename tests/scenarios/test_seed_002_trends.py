@@ -41,7 +41,8 @@ F_EXC_HZ = 50.0                  # 2nd order at 1500 rpm
 GRAVITY = 9.81
 
 
-def _couplings() -> tuple[dict, dict]:
+def _model_parts() -> tuple[dict, dict]:
+    """(bodies by name, couplings by name) of the shipped 1st-gear model file."""
     raw = read_yaml(MODEL)
     bodies = {b["name"]: b for b in raw["bodies"]}
     return bodies, {c["name"]: c for c in raw["couplings"]}
@@ -49,7 +50,7 @@ def _couplings() -> tuple[dict, dict]:
 
 def _drag_torque_nm(w_wheel: float, w_shaft: float) -> float:
     """Drag on the 5th wheel at scale 1 (N m): eq. 13 + 14 against out1, eq. 10-12 against ground."""
-    _, c = _couplings()
+    _, c = _model_parts()
     d, ch = c["drag_5"], c["drag_5_churning"]
     nu = d["dynamic_viscosity_pa_s"] / d["density_kg_m3"]
     dn_rpm = (w_wheel - w_shaft) * 30.0 / math.pi
@@ -70,7 +71,7 @@ def _drag_torque_nm(w_wheel: float, w_shaft: float) -> float:
 
 
 def _operating_point() -> dict[str, float]:
-    bodies, c = _couplings()
+    bodies, c = _model_parts()
     g1, g5 = c["gear_1"], c["gear_5"]
     w_in = INPUT_RPM * math.pi / 30.0
     ratio_5 = g5["base_radius_a_m"] / g5["base_radius_b_m"]   # wheel speed / pinion speed
