@@ -1,7 +1,7 @@
 """Benchmark ``latency``: external-TCU latency, command published -> first state reflecting it (issue 5).
 
 Setup: ``transmission-sim run`` of ``dct_upshift_1_to_4`` in realtime mode with ``tcu.kind=external``
-(every node in its own process, recording on, 1 ms exchange step), and this process as the
+(every node in its own process, recording on, ``STEP_S`` = 4 ms exchange step), and this process as the
 external TCU: an rclpy node that publishes /tcu/command and subscribes /driveline/state.
 
 Marker: the brake pressure. The TCU holds the scenario's first command (1st gear, K1 closed) with
@@ -15,8 +15,8 @@ start (up to one exchange step: the command is held from the step start after it
 step and the DDS hop back. The drive torque and the brakes about balance, so the wheels keep
 rolling for the whole run.
 
-Rows: median, p99 and max over the toggles, the number of toggles measured and missed, and the
-run's real-time factor. Run alone: ``tools/ros_env.sh python benchmarks/bench_latency.py [--quick]``.
+Rows: median, p99 and max over the toggles and the number of toggles measured and missed; the
+run's real-time factor and pacing line are in the JSON. Run alone: ``tools/ros_env.sh python benchmarks/bench_latency.py [--quick]``.
 """
 
 from __future__ import annotations

@@ -48,7 +48,6 @@ class RunError(RuntimeError):
     """A node failed or the run could not be completed; the message names the node."""
 
 
-
 @dataclass(frozen=True)
 class RunSummary:
     steps: int

@@ -83,6 +83,13 @@ def _sign(x):
     return 1 if x > 0.0 else (-1 if x < 0.0 else 0)
 
 
+@njit(cache=True, inline="always")
+def _damping_weight(hc, always):
+    """Weight of the viscous term: the contact weight ``hc`` of the backlash function, or 1 in the
+    gap too with ``damping: always`` (``always`` = 1.0; 003 eq. 1-3 write c outside f_b)."""
+    return hc + always * (1.0 - hc)
+
+
 @njit(cache=True, _nrt=False)
 def rhs(y, dy, mf, ft, md, fs, inp, m, sc):
     """dy = f(y); also writes the mesh force F (N) of every mesh into ``mf`` and the torque of
@@ -218,7 +225,7 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
             f, hc = backlash_exact(d, mesh_par[j, 4], mesh_mode[j])  # 004 eq. 13
         else:
             f, hc = backlash_smoothed(d, mesh_par[j, 4], mesh_par[j, 5])  # 004 eq. 14
-        hc += mesh_par[j, 7] * (1.0 - hc)  # damping: always (003 eq. 1-3) -> 1 in the gap too
+        hc = _damping_weight(hc, mesh_par[j, 7])  # 003 eq. 1-3 with damping: always
         force = k * f + mesh_par[j, 3] * dd * hc  # F = k f + c ddelta (in contact)
         if full and mesh_oil[j, 0] > 0.0:
             force += oil_film_force(d, dd, mesh_par[j, 4], mesh_oil[j, 1], mesh_oil[j, 2], mesh_oil[j, 3])  # 002 eq. 7-9
@@ -255,7 +262,7 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
             f, hc = backlash_exact(d, bl_par[j, 2], bl_mode[j])  # 003 eq. 6 in rotation
         else:
             f, hc = backlash_smoothed(d, bl_par[j, 2], bl_par[j, 3])  # 004 eq. 14 in rotation
-        t = bl_par[j, 0] * f + bl_par[j, 1] * dd * (hc + bl_par[j, 4] * (1.0 - hc))  # 003 eq. 1-3, clearance torque
+        t = bl_par[j, 0] * f + bl_par[j, 1] * dd * _damping_weight(hc, bl_par[j, 4])  # 003 eq. 1-3, clearance torque
         dy[n + a] -= t
         dy[n + b] += t
 
@@ -1016,7 +1023,7 @@ def coupling_outputs(y, md, fs, inp, m, sc, coupling_kind, coupling_local, pl_ra
                     _, hc = backlash_smoothed(d, mesh_par[q, 4], mesh_par[q, 5])
                 if kind == 2 or (q - j0) % 2 == 0:  # planetary: the sun meshes (even rows)
                     tq += ra * mf[q]
-                loss += mesh_par[q, 3] * dd * dd * (hc + mesh_par[q, 7] * (1.0 - hc))
+                loss += mesh_par[q, 3] * dd * dd * _damping_weight(hc, mesh_par[q, 7])
                 if mesh_oil[q, 0] > 0.0:
                     loss += oil_film_force_loss(d, dd, mesh_par[q, 4], mesh_oil[q, 1], mesh_oil[q, 2], mesh_oil[q, 3])[1]
             out_torque[c] = tq
@@ -1061,7 +1068,7 @@ def coupling_outputs(y, md, fs, inp, m, sc, coupling_kind, coupling_local, pl_ra
                     f, hc = backlash_exact(d, bl_par[bj, 2], bl_mode[bj])
                 else:
                     f, hc = backlash_smoothed(d, bl_par[bj, 2], bl_par[bj, 3])
-                hd = hc + bl_par[bj, 4] * (1.0 - hc)
+                hd = _damping_weight(hc, bl_par[bj, 4])
                 tq += bl_par[bj, 0] * f + bl_par[bj, 1] * dd * hd
                 loss += bl_par[bj, 1] * dd * dd * hd
             out_torque[c] = tq

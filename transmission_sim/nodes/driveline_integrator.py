@@ -190,8 +190,7 @@ class DrivelineIntegrator(Node):
     def wait_for(self, executor: Any, step: int) -> None:
         """Spin until the inputs of ``step`` are held; raise LockstepTimeout naming silent topics."""
         def ready() -> bool:
-            return (step in self.excitation and step in self.command
-                    and (not self.expect_housing or self.housing_done >= step - self.housing_window))
+            return not self._missing(step)
 
         t0 = time.monotonic()
         if not spin_until(executor, self.stop, ready, self.timeout_s, poll_s=0.01):

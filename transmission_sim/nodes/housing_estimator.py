@@ -58,27 +58,27 @@ class HousingEstimatorNode(Node):
 
     def _on_state(self, msg: Any) -> None:
         self.received += 1
-        self._arrived(int(msg.step), "/driveline/state", msg, convert.mesh_forces(msg))
+        self._arrived(int(msg.step), "/driveline/state", convert.stamp_ns(msg.header.stamp), convert.mesh_forces(msg))
 
     def _on_bearings(self, msg: Any) -> None:
         self.received += 1
         n = int(msg.samples_per_step)
         forces = np.asarray(msg.force_n, dtype=np.float64).reshape(n, self.n_bearings, 3)
-        self._arrived(int(msg.step), "/driveline/bearing_forces", msg, forces)
+        self._arrived(int(msg.step), "/driveline/bearing_forces", convert.stamp_ns(msg.header.stamp), forces)
 
-    def _arrived(self, step: int, topic: str, msg: Any, forces: np.ndarray) -> None:
+    def _arrived(self, step: int, topic: str, stamp_ns: int, forces: np.ndarray) -> None:
         """Queue step ``step`` once every topic it needs has arrived (each arrives in step order)."""
         parts = self.parts.setdefault(step, {})
-        parts[topic] = (msg, forces)
+        parts[topic] = (stamp_ns, forces)
         if len(parts) < len(self.needs):
             return
         del self.parts[step]
-        header_msg, first = parts[self.needs[0]]
+        stamp, first = parts[self.needs[0]]
         n = first.shape[0]
         mesh = parts["/driveline/state"][1] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
         bearings = parts["/driveline/bearing_forces"][1] if "/driveline/bearing_forces" in parts else (
             np.zeros((n, self.n_bearings, 3)) if self.n_bearings else None)
-        self.complete.append((step, convert.stamp_ns(header_msg.header.stamp), mesh, bearings))
+        self.complete.append((step, stamp, mesh, bearings))
 
     def flush(self) -> None:
         """Convolve the queued steps in one call, publish one message per step, send what is held."""

@@ -300,10 +300,11 @@ def sweep_direction(
                     f"{init.rigid_acceleration_rad_s2:.6g} rad/s^2): the mean speed would drift; set the "
                     f"load torque to T_D * r_2 / r_1"
                 )
-            sim.reset(init, step=sim.step_index)
         if settings.start == "rest":  # every frequency from the undeformed state at the rigid speed
             sim.reset(InitialState(np.zeros(n), w * ratio), step=sim.step_index)
-        elif idx > 0:
+        elif idx == 0:
+            sim.reset(init, step=sim.step_index)
+        else:
             y = sim.state
             speed = y[n:]
             w_mean = float(inertia @ (ratio * speed) / (inertia @ ratio**2))  # momentum-weighted driver speed

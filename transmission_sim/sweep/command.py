@@ -59,18 +59,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                                      "window; needs housing.frf)")
 
 
-def plan_from_args(args: argparse.Namespace) -> SweepPlan:
-    """Build the plan from the parsed arguments.
+def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepPlan:
+    """Build the plan from the parsed arguments; ``study``: the study file to plan (default the one
+    ``--study``, if given; :func:`run` passes each of several).
 
     Raises:
         SweepError: Naming the argument.
     """
     params = args.params or []
     seed: int | None
-    studies = args.study if isinstance(args.study, list) else ([args.study] if args.study else [])
-    if len(studies) > 1:
-        raise SweepError("plan_from_args: one --study at a time (run() loops over several)")
-    study = studies[0] if studies else None
+    if study is None:
+        if len(args.study or []) > 1:
+            raise SweepError("plan_from_args: one --study at a time (run() passes each as ``study``)")
+        study = (args.study or [None])[0]
     if study:
         if args.scenario:
             raise SweepError("give either SCENARIO or --study, not both")
@@ -123,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     from transmission_sim.sweep.runner import run_sweep
 
     studies = args.study or [None]
-    plans = [plan_from_args(argparse.Namespace(**{**vars(args), "study": s})) for s in studies]  # all checked first
+    plans = [plan_from_args(args, s) for s in studies]  # all checked before any runs
     for plan in plans:
         out = Path(args.out) if len(plans) == 1 else Path(args.out) / (plan.name or Path(plan.scenario).stem)
         if len(plans) > 1:
