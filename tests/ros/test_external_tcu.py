@@ -20,25 +20,32 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
     out = tmp_path / "bag"
     n = 5000  # 20 s at 4 ms: room for a slow start-up of the external TCU
-    run = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(out),
-                            "--realtime", "--duration", "20", "--set", "run.exchange_step_s=0.004",
-                            "--set", "tcu.kind=external"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           env=dict(os.environ))
-    tcu = None
+    # The "external TCU": a replay node started by hand, answering /clock with the same schedule.
+    # It is up before the run starts, as a TCU on a HIL bench is. (Started once the run is already
+    # stepping, it failed to discover the integrator within 60 s in about 1 of 3 runs on the 2-vCPU
+    # VM: a late-joiner DDS discovery problem, docs/live_inspection.md.)
+    tcu_log = tmp_path / "tcu.log"
+    tcu = run = None
     try:
+        with open(tcu_log, "wb") as sink:
+            tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",
+                                    "-p", f"scenario:={SCENARIO}", "-p", "overrides:='{\"run.exchange_step_s\": 0.004}'"],
+                                   stdout=sink, stderr=subprocess.STDOUT, env=dict(os.environ))
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and b"up:" not in tcu_log.read_bytes():
+            time.sleep(0.1)
+        assert b"up:" in tcu_log.read_bytes(), f"the external TCU did not start; its log: {tcu_log.read_text()!r}"
+        run = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(out),
+                                "--realtime", "--duration", "20", "--set", "run.exchange_step_s=0.004",
+                                "--set", "tcu.kind=external"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               env=dict(os.environ))
         log = tmp_path / "bag.logs" / "driveline_integrator.log"
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline and not stepping_started(log) and run.poll() is None:
             time.sleep(0.1)
         assert stepping_started(log), "the realtime run did not start"
         assert not (tmp_path / "bag.logs" / "tcu_replay.log").exists()  # no replay node for an external TCU
-        # the "external TCU": a replay node started by hand, answering /clock with the same schedule
-        tcu_log = tmp_path / "tcu.log"
-        with open(tcu_log, "wb") as sink:
-            tcu = subprocess.Popen([sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args",
-                                    "-p", f"scenario:={SCENARIO}", "-p", "overrides:='{\"run.exchange_step_s\": 0.004}'"],
-                                   stdout=sink, stderr=subprocess.STDOUT, env=dict(os.environ))
-        deadline = time.monotonic() + 60  # start-up (imports, discovery) under load
+        deadline = time.monotonic() + 60  # discovery under load
         while time.monotonic() < deadline and b"readers matched" not in tcu_log.read_bytes():
             time.sleep(0.1)
         assert b"readers matched" in tcu_log.read_bytes(), (
