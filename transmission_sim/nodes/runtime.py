@@ -19,6 +19,8 @@ from collections.abc import Callable
 from typing import Any
 
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy_impl
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -55,18 +57,26 @@ class StopFlag:
         return self._event.is_set()
 
 
+def _string_parameter(node: Node, name: str, default: str) -> str:
+    """Declare the string parameter ``name``; a value of another type is a ModelError naming it."""
+    try:
+        return str(node.declare_parameter(name, default).value)
+    except InvalidParameterTypeException as err:
+        raise ModelError("ros parameters", name, f"must be a string: {err}") from err
+
+
 def load_node_scenario(node: Node) -> Any:
     """Declare and read the ``scenario`` and ``overrides`` parameters; return the Scenario."""
-    path = node.declare_parameter("scenario", "").value
-    overrides_text = node.declare_parameter("overrides", "{}").value
+    path = _string_parameter(node, "scenario", "")
+    overrides_text = _string_parameter(node, "overrides", "{}")
     if not path:
-        raise ModelError("parameter 'scenario': no scenario file given (-p scenario:=FILE.yaml)")
+        raise ModelError("ros parameters", "scenario", "no scenario file given (-p scenario:=FILE.yaml)")
     try:
         overrides = json.loads(overrides_text)
     except json.JSONDecodeError as err:
-        raise ModelError(f"parameter 'overrides': not a JSON object: {err}") from err
+        raise ModelError(path, "overrides (ros parameter)", f"not a JSON object: {err}") from err
     if not isinstance(overrides, dict):
-        raise ModelError("parameter 'overrides': not a JSON object")
+        raise ModelError(path, "overrides (ros parameter)", f"not a JSON object, got {type(overrides).__name__}")
     return load_scenario(path, overrides=overrides)
 
 
@@ -161,7 +171,11 @@ def run_node(make_node: Callable[[StopFlag], Node], loop: Callable[[Node, Any, S
              name: str, args: list[str] | None = None) -> int:
     """Start rclpy, build the node, run ``loop(node, executor, stop)``, clean up; return exit code."""
     stop = StopFlag()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy_impl.RCLError as err:  # e.g. a -p value that is not YAML: bad input, not a crash
+        print(f"{name}: error: command line: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     stop.install()
     node = None
     code = EXIT_OK
