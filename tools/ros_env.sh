@@ -28,4 +28,8 @@ if [ -f "$root/install/setup.sh" ]; then
   # colcon's setup scripts read unset variables; relax -u-like strictness only here
   COLCON_CURRENT_PREFIX="$root/install" . "$root/install/setup.sh"
 fi
+# The source tree first on the path: the installed commands (colcon --symlink-install imports them
+# through build/transmission_sim/transmission_sim, a symlink) and pytest then import the same
+# files, and numba, which keys its cache on the source path, compiles once for both.
+export PYTHONPATH="$root${PYTHONPATH:+:$PYTHONPATH}"
 exec "$@"

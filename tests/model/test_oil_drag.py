@@ -14,11 +14,16 @@ import pytest
 
 from transmission_sim.model.elements.dual_mass_flywheel import DualMassFlywheel, dual_mass_flywheel_torque
 from transmission_sim.model.elements.idle_gear_drag import IdleGearDrag, idle_gear_drag_torque
-from transmission_sim.model.elements.oil_film import OilFilm, oil_film_force, oil_film_force_loss
+from transmission_sim.model.elements.oil_film import OilFilm, oil_film_force_loss
 from transmission_sim.model.elements.speed_controller import SpeedController, speed_controller_torque
 from transmission_sim.model.elements.wet_clutch_drag import WetClutchDrag, wet_clutch_drag_torque
 from transmission_sim.model.errors import ModelError
 from transmission_sim.model.fields import Fields
+
+
+def oil_film_force(d, dd, xb, a, b, hmin):
+    return oil_film_force_loss(d, dd, xb, a, b, hmin)[0]
+
 
 U = np.zeros(0)
 G = 9.80665

@@ -1,6 +1,6 @@
 """TCU command -> actuator vector ``u`` of one exchange step (held for the step).
 
-Layout (``compile.U_*``, docs/shifting_elements.md)::
+Layout (``codes.U_*``, docs/shifting_elements.md)::
 
     u[0] throttle (-)            u[1] brake pressure (Pa)      u[2] engine torque request (N m, NaN = unused)
     u[3 + i]                     capacity of commanded friction clutch i (N m), ``cm.clutch_inputs`` order
@@ -19,7 +19,8 @@ import math
 
 import numpy as np
 
-from .compile import U_BRAKE, U_FIRST_CLUTCH, U_THROTTLE, U_TORQUE_REQUEST, CompiledModel, FrictionClutch
+from .codes import U_BRAKE, U_FIRST_CLUTCH, U_THROTTLE, U_TORQUE_REQUEST
+from .compile import CompiledModel, FrictionClutch
 from .errors import ModelError
 from .signals import TcuInput
 

@@ -1,36 +1,37 @@
 """Model description -> :class:`CompiledModel`: flat float64 / int64 arrays per element type.
 
-This is the one boundary between the dataclasses and the numba kernels (``kernel.py``). Column
-layouts (one row per element, model order within each type):
+This is the one boundary between the dataclasses and the numba kernels (``kernel.py``). One row
+per element, model order within each family; each ``*_par`` row is built by the element module's
+``pack()`` and read through its column constants, so the layout has one owner:
 
-==========  ==================  ======================================================
-type        ``*_body`` (int64)  ``*_par`` (float64) columns
-==========  ==================  ======================================================
-shaft       (a, b)              k (N m/rad), c (N m s/rad)
-clutch      (a, b)              k1, k2 (N m/rad), phi (rad), H1, H2 (N m), sigma (1/rad), sigma_v (s/rad)
-mesh        (a, b)              r_a, r_b (m), k_m (N/m), c (N s/m), x_b (m), sigma_1 (1/m)
+==========  ==================  ==========================================================
+family      ``*_body`` (int64)  ``*_par`` (float64) row
+==========  ==================  ==========================================================
+shaft       (a, b)              ``SHAFT_*``, ``elements/shaft.py``
+clutch      (a, b)              ``CD_*``, ``elements/clutch_damper.py``
+mesh        (a, b, c)           ``MESH_*``, ``elements/gear_mesh.py``; ``mesh_harm``: ``HARM_*``;
+                                ``mesh_oil``: ``OIL_*``, ``elements/oil_film.py``
 drag        (body,)             c (N m s/rad)
 reldrag     (a, b)              c (N m s/rad)
-load        (body,)             T_L (N m), c (N m s/rad)   (load_torque: c = 0; viscous_load: T_L = 0)
+load        (body,)             ``LOAD_*``, ``elements/load_torque.py`` (load_torque, viscous_load)
 nl          (a, b)              ``kernel_row()`` of the element (NL_WIDTH columns), ``nl_kind`` = KERNEL_ID
-backlash    (a, b)              k (N m/rad), c (N m s/rad), half clearance (rad), sigma (1/rad)
-friction    (a, b)              kiss-point offset (N m), torque per pressure (N m/Pa), initial capacity (N m)
-sync        ``sy_int`` columns  gear, shaft, u index of the sleeve, side, friction row (cone), backlash row (dogs)
-            ``sy_par`` columns  cone position, dog position, travel (m), cone torque (N m), dog pitch (rad),
-                                cone force rise time (s)
-==========  ==================  ======================================================
+backlash    (a, b)              ``BL_*``, ``elements/torsional_backlash.py`` (also synchronizer dogs)
+friction    (a, b)              ``FC_*``, ``elements/friction_clutch.py`` (also synchronizer cones)
+sync        ``sy_int``: ``SY_GEAR`` .. ``SY_BACKLASH_ROW``; ``sy_par``: ``SY_*``, ``elements/synchronizer.py``
+planetary   ``pl_range``: ``PL_FIRST``, ``PL_COUNT`` (rows of the mesh arrays), ``elements/planetary_set.py``
+==========  ==================  ==========================================================
 
-Body index -1 is ``ground`` (angle and speed 0). Meshes have a third body (``mesh_body[:, 2]``, -1
-for none) with coefficient ``mesh_par[:, 6]``: ``delta = r_a*theta_a - r_b*theta_b + c_c*theta_c``
+Body index -1 is ``ground`` (angle and speed 0). A mesh's third body (``mesh_body[:, MESH_BODY_C]``,
+-1 for none) enters with coefficient ``MESH_RC``: ``delta = r_a*theta_a - r_b*theta_b + r_c*theta_c``
 (planetary meshes, ``planetary_set.py``). ``fc_src`` is the index into the actuator vector ``u``
-of a friction element's capacity (``U_BRAKE`` for brakes; -1 for a synchronizer cone, whose
+of a friction element's capacity (``codes.U_BRAKE`` for brakes; -1 for a synchronizer cone, whose
 capacity follows its phase); ``fc_sync`` / ``bl_sync`` name the synchronizer a cone / dog row
-belongs to (-1 for none). Actuator vector layout: ``actuation.py``.
+belongs to (-1 for none). Actuator vector layout: ``actuation.py``; integer codes: ``codes.py``.
 
-``mesh_harm`` rows are (order * teeth_a, amplitude N/m, phase rad) and mesh j owns rows
-``mesh_harm_start[j]:mesh_harm_start[j+1]``. ``clutch_exact`` / ``mesh_exact`` are 1 for the exact
-form. ``coupling_kind`` / ``coupling_local`` map each coupling (model order) to its type code
-(``KIND_*``) and its row in that type's arrays.
+``clutch_exact`` / ``mesh_exact`` / ``bl_exact`` are 1 for the exact form. ``coupling_kind`` /
+``coupling_local`` map each coupling (model order) to its family code (``KIND_*``) and its row in
+that family's arrays. :meth:`CompiledModel.kernel_args` hands the kernel these arrays as one
+:class:`~transmission_sim.model.arrays.ModelArrays`, by name.
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ from typing import Literal
 
 import numpy as np
 
+from .arrays import ModelArrays
+from . import codes
+from .elements.base import NL_WIDTH
 from .elements import (
     GROUND,
     NL_TYPES,
@@ -55,35 +59,34 @@ from .elements import (
     TorsionalBacklash,
     ViscousLoad,
 )
+from .elements.clutch_damper import CD_WIDTH
+from .elements.friction_clutch import FC_WIDTH, pack_friction
+from .elements.gear_mesh import MESH_RB, MESH_WIDTH, MESH_XB, pack_mesh
+from .elements.load_torque import LOAD_WIDTH
+from .elements.oil_film import OIL_WIDTH, pack_oil
+from .elements.planetary_set import PL_COUNT, PL_FIRST
+from .elements.shaft import SHAFT_WIDTH
+from .elements.synchronizer import (
+    SY_BACKLASH_ROW,
+    SY_FRICTION_ROW,
+    SY_GEAR,
+    SY_INT_WIDTH,
+    SY_SHAFT,
+    SY_SIDE,
+    SY_U,
+    SY_WIDTH,
+)
+from .elements.torsional_backlash import BL_WIDTH, pack_backlash
 from .errors import ModelError
 from .kinematics import rigid_ratios
 from .schema import ModelDescription
 
 __all__ = [
-    "KIND_BACKLASH",
-    "KIND_CLUTCH",
-    "KIND_FRICTION",
-    "KIND_NL",
-    "KIND_PLANETARY",
-    "KIND_SYNC",
     "NL_WIDTH",
-    "U_BRAKE",
-    "U_FIRST_CLUTCH",
-    "U_THROTTLE",
-    "U_TORQUE_REQUEST",
-    "KIND_DRAG",
-    "KIND_LOAD",
-    "KIND_MESH",
-    "KIND_RELDRAG",
-    "KIND_SHAFT",
     "CompiledModel",
     "compile_model",
 ]
 
-KIND_SHAFT, KIND_CLUTCH, KIND_MESH, KIND_DRAG, KIND_RELDRAG, KIND_LOAD = range(6)
-KIND_NL, KIND_BACKLASH, KIND_FRICTION, KIND_SYNC, KIND_PLANETARY = range(6, 11)
-NL_WIDTH = 64  # columns of nl_par: the longest kernel_row() of an nl element
-U_THROTTLE, U_BRAKE, U_TORQUE_REQUEST, U_FIRST_CLUTCH = 0, 1, 2, 3  # actuator vector u (actuation.py)
 _NL_CLASSES = tuple(NL_TYPES)
 
 
@@ -156,7 +159,7 @@ class CompiledModel:
     @property
     def n_inputs(self) -> int:
         """Length of the actuator vector u (actuation.py)."""
-        return U_FIRST_CLUTCH + len(self.clutch_inputs) + len(self.sleeve_names)
+        return codes.U_FIRST_CLUTCH + len(self.clutch_inputs) + len(self.sleeve_names)
 
     @property
     def any_exact(self) -> bool:
@@ -168,12 +171,12 @@ class CompiledModel:
     @property
     def mesh_half_backlash_m(self) -> np.ndarray:
         """Half backlash x_b per mesh (m)."""
-        return _ro(self.mesh_par[:, 4].copy())
+        return _ro(self.mesh_par[:, MESH_XB].copy())
 
     @property
     def mesh_output_base_radius_m(self) -> np.ndarray:
         """Base radius of the driven gear per mesh (m)."""
-        return _ro(np.abs(self.mesh_par[:, 1]))
+        return _ro(np.abs(self.mesh_par[:, MESH_RB]))
 
     def body_index(self, name: str) -> int:
         try:
@@ -183,41 +186,9 @@ class CompiledModel:
                 self.model.source_path, "body", f"unknown body {name!r} (bodies: {', '.join(self.body_names)})"
             ) from None
 
-    def kernel_args(self) -> tuple[np.ndarray, ...]:
-        """The model arrays in the order the kernel functions take them (``kernel.py`` unpacks)."""
-        return (
-            self.inv_inertia,
-            self.shaft_body,
-            self.shaft_par,
-            self.clutch_body,
-            self.clutch_par,
-            self.clutch_exact,
-            self.mesh_body,
-            self.mesh_par,
-            self.mesh_exact,
-            self.mesh_harm,
-            self.mesh_harm_start,
-            self.drag_body,
-            self.drag_par,
-            self.reldrag_body,
-            self.reldrag_par,
-            self.load_body,
-            self.load_par,
-            self.nl_kind,
-            self.nl_body,
-            self.nl_par,
-            self.bl_body,
-            self.bl_par,
-            self.bl_exact,
-            self.bl_sync,
-            self.fc_body,
-            self.fc_par,
-            self.fc_src,
-            self.fc_sync,
-            self.sy_int,
-            self.sy_par,
-            self.mesh_oil,
-        )
+    def kernel_args(self) -> ModelArrays:
+        """The arrays the kernel functions take, as one named record (``arrays.ModelArrays``)."""
+        return ModelArrays(**{name: getattr(self, name) for name in ModelArrays._fields})
 
 
 def compile_model(
@@ -279,10 +250,9 @@ def compile_model(
                     f"sleeve {c.sleeve!r} side {c.side:+d} is already used by synchronizer {other!r}",
                 )
 
-    def add_mesh(name, a, b, cc, ra, rb, rc, k, damping, xb, sigma, exact, harmonics, teeth_a, angles, oil,
-                 damping_always=False):
-        me_b.append((a, b, cc))
-        me_p.append((ra, rb, k, damping, xb, sigma, rc, 1.0 if damping_always else 0.0))
+    def add_mesh(name, bodies, row, exact, harmonics, teeth_a, angles, oil):
+        me_b.append(bodies)
+        me_p.append(row)
         me_x.append(1 if exact else 0)
         for h in harmonics:
             harm.append((h.order * float(teeth_a or 0), h.amplitude_n_m, h.phase_rad))
@@ -291,113 +261,94 @@ def compile_model(
         me_ang.append(angles)
         mesh_names.append(name)
 
-    n_oil = 0
-    for c in model.couplings:
-        if isinstance(c, GearMesh) and c.oil_film is not None:
-            n_oil = max(n_oil, len(c.oil_film.kernel_row()))
-    oil_width = 1 + n_oil
-    no_oil = (0.0,) * oil_width
+    no_oil = pack_oil(None)
 
     for c in model.couplings:
         if isinstance(c, Shaft):
-            kinds.append(KIND_SHAFT)
+            kinds.append(codes.KIND_SHAFT)
             local.append(len(shaft_b))
             shaft_b.append((idx[c.body_a], idx[c.body_b]))
-            shaft_p.append((c.stiffness_nm_rad, c.damping_nms_rad))
+            shaft_p.append(c.pack())
         elif isinstance(c, ClutchDamper):
-            kinds.append(KIND_CLUTCH)
+            kinds.append(codes.KIND_CLUTCH)
             local.append(len(cl_b))
             cl_b.append((idx[c.body_a], idx[c.body_b]))
-            cl_p.append(
-                (
-                    c.stage1_stiffness_nm_rad,
-                    c.stage2_stiffness_nm_rad,
-                    c.transition_angle_rad,
-                    c.hysteresis1_nm,
-                    c.hysteresis2_nm,
-                    c.sigma,
-                    c.sigma_velocity_s_rad,
-                )
-            )
+            cl_p.append(c.pack())
             cl_x.append(1 if (contact or c.form) == "exact" else 0)
         elif isinstance(c, GearMesh):
-            kinds.append(KIND_MESH)
+            kinds.append(codes.KIND_MESH)
             local.append(len(me_b))
             a, b = idx[c.body_a], idx[c.body_b]
-            oil = no_oil
-            if c.oil_film is not None:
-                row = tuple(c.oil_film.kernel_row())
-                oil = (1.0, *row) + (0.0,) * (n_oil - len(row))
-            add_mesh(
-                c.name, a, b, -1, c.base_radius_a_m, c.base_radius_b_m, 0.0, c.stiffness_n_m,
-                c.damping_coefficient_ns_m(inertia[a], inertia[b]), c.half_backlash_m,
-                sigma_1_m if sigma_1_m is not None else c.sigma_1_m, (contact or c.contact) == "exact",
-                c.stiffness_harmonics, c.teeth_a, (c.pressure_angle_rad, c.helix_angle_rad), oil,
-                c.damping == "always",
+            row = pack_mesh(
+                c.base_radius_a_m, c.base_radius_b_m, c.stiffness_n_m, c.damping_coefficient_ns_m(inertia[a], inertia[b]),
+                c.half_backlash_m, sigma_1_m if sigma_1_m is not None else c.sigma_1_m,
+                damping_always=c.damping == "always",
             )  # fmt: skip
+            add_mesh(c.name, (a, b, -1), row, (contact or c.contact) == "exact", c.stiffness_harmonics, c.teeth_a,
+                     (c.pressure_angle_rad, c.helix_angle_rad), pack_oil(c.oil_film))  # fmt: skip
         elif isinstance(c, PlanetarySet):
-            kinds.append(KIND_PLANETARY)
+            kinds.append(codes.KIND_PLANETARY)
             local.append(len(pl_r))
-            pl_r.append((len(me_b), 2 * len(c.planets)))
+            span = {PL_FIRST: len(me_b), PL_COUNT: 2 * len(c.planets)}
+            pl_r.append(tuple(span[q] for q in range(len(span))))
             for name, a, b, cc, ca, cb, ccc in c.mesh_coefficients():
-                add_mesh(
-                    name, idx[a], idx[b], idx[cc], ca, -cb, ccc, c.stiffness_n_m, c.damping_ns_m,
-                    c.half_backlash_m, sigma_1_m if sigma_1_m is not None else 1.0e10, (contact or "exact") == "exact",
-                    (), None, (0.0, 0.0), no_oil,
-                )  # fmt: skip
+                row = pack_mesh(ca, -cb, c.stiffness_n_m, c.damping_ns_m, c.half_backlash_m,
+                                sigma_1_m if sigma_1_m is not None else 1.0e10, r_c_m=ccc)  # fmt: skip
+                add_mesh(name, (idx[a], idx[b], idx[cc]), row, (contact or "exact") == "exact", (), None, (0.0, 0.0),
+                         no_oil)  # fmt: skip
         elif isinstance(c, Drag):
-            kinds.append(KIND_DRAG)
+            kinds.append(codes.KIND_DRAG)
             local.append(len(dr_b))
             dr_b.append(idx[c.body])
             dr_p.append(c.coefficient_nms_rad)
         elif isinstance(c, RelativeDrag):
-            kinds.append(KIND_RELDRAG)
+            kinds.append(codes.KIND_RELDRAG)
             local.append(len(rd_b))
             rd_b.append((idx[c.body_a], idx[c.body_b]))
             rd_p.append(c.coefficient_nms_rad)
         elif isinstance(c, LoadTorque):
-            kinds.append(KIND_LOAD)
+            kinds.append(codes.KIND_LOAD)
             local.append(len(ld_b))
             ld_b.append(idx[c.body])
-            ld_p.append((c.torque_nm, 0.0))
+            ld_p.append(c.pack())
         elif isinstance(c, ViscousLoad):
-            kinds.append(KIND_LOAD)
+            kinds.append(codes.KIND_LOAD)
             local.append(len(ld_b))
             ld_b.append(idx[c.body])
-            ld_p.append((0.0, c.coefficient_nms_rad))
+            ld_p.append(c.pack())
         elif isinstance(c, TorsionalBacklash):
-            kinds.append(KIND_BACKLASH)
+            kinds.append(codes.KIND_BACKLASH)
             local.append(len(bl_b))
             bl_b.append((idx[c.body_a], idx[c.body_b]))
-            bl_p.append((c.stiffness_nm_rad, c.damping_nms_rad, c.half_clearance_rad, c.sigma_rad,
-                         1.0 if c.damping == "always" else 0.0))
+            bl_p.append(c.pack())
             bl_x.append(1 if (contact or c.contact) == "exact" else 0)
             bl_s.append(-1)
         elif isinstance(c, FrictionClutch):
-            kinds.append(KIND_FRICTION)
+            kinds.append(codes.KIND_FRICTION)
             local.append(len(fc_b))
             fc_b.append((idx[c.body_a], idx[c.body_b]))
-            fc_p.append((c.kiss_point_offset_nm, c.torque_per_pressure_nm_pa, c.initial_capacity_nm))
-            fc_s.append(U_BRAKE if c.command == "brake_pressure" else U_FIRST_CLUTCH + clutch_inputs.index(c.name))
+            fc_p.append(pack_friction(c.kiss_point_offset_nm, c.torque_per_pressure_nm_pa, c.initial_capacity_nm))
+            fc_s.append(codes.U_BRAKE if c.command == "brake_pressure" else codes.U_FIRST_CLUTCH + clutch_inputs.index(c.name))
             fc_y.append(-1)
         elif isinstance(c, Synchronizer):
-            kinds.append(KIND_SYNC)
+            kinds.append(codes.KIND_SYNC)
             k = len(sy_i)
             local.append(k)
             g, sh = idx[c.gear], idx[c.shaft]
-            sy_i.append((g, sh, U_FIRST_CLUTCH + len(clutch_inputs) + sleeves.index(c.sleeve), c.side, len(fc_b), len(bl_b)))
-            sy_p.append((c.cone_position_m, c.dog_position_m, c.travel_m, c.cone_torque_nm, c.dog_pitch_rad,
-                         c.cone_force_rise_s))
+            wiring = {SY_GEAR: g, SY_SHAFT: sh, SY_U: codes.U_FIRST_CLUTCH + len(clutch_inputs) + sleeves.index(c.sleeve),
+                      SY_SIDE: c.side, SY_FRICTION_ROW: len(fc_b), SY_BACKLASH_ROW: len(bl_b)}  # fmt: skip
+            sy_i.append(tuple(wiring[q] for q in range(SY_INT_WIDTH)))
+            sy_p.append(c.pack())
             fc_b.append((g, sh))
-            fc_p.append((0.0, 0.0, 0.0))
+            fc_p.append(pack_friction(0.0, 0.0, 0.0))
             fc_s.append(-1)
             fc_y.append(k)
             bl_b.append((g, sh))
-            bl_p.append((c.dog_stiffness_nm_rad, c.dog_damping_nms_rad, c.dog_half_clearance_rad, 1.0e6, 0.0))
+            bl_p.append(pack_backlash(c.dog_stiffness_nm_rad, c.dog_damping_nms_rad, c.dog_half_clearance_rad, 1.0e6))
             bl_x.append(1)
             bl_s.append(k)
         elif isinstance(c, _NL_CLASSES):
-            kinds.append(KIND_NL)
+            kinds.append(codes.KIND_NL)
             local.append(len(nl_k))
             row = tuple(float(x) for x in c.kernel_row())
             if len(row) > NL_WIDTH:  # pragma: no cover - element modules keep within NL_WIDTH
@@ -429,12 +380,12 @@ def compile_model(
         rigid_ratio=_ro(ratios),
         rigid_group=_ro(group),
         shaft_body=i2(shaft_b, 2),
-        shaft_par=f2(shaft_p, 2),
+        shaft_par=f2(shaft_p, SHAFT_WIDTH),
         clutch_body=i2(cl_b, 2),
-        clutch_par=f2(cl_p, 7),
+        clutch_par=f2(cl_p, CD_WIDTH),
         clutch_exact=i1(cl_x),
         mesh_body=i2(me_b, 3),
-        mesh_par=f2(me_p, 8),
+        mesh_par=f2(me_p, MESH_WIDTH),
         mesh_exact=i1(me_x),
         mesh_harm=f2(harm, 3),
         mesh_harm_start=i1(harm_start),
@@ -443,21 +394,21 @@ def compile_model(
         reldrag_body=i2(rd_b, 2),
         reldrag_par=_ro(np.array(rd_p, dtype=np.float64).reshape(len(rd_p))),
         load_body=i1(ld_b),
-        load_par=f2(ld_p, 2),
+        load_par=f2(ld_p, LOAD_WIDTH),
         nl_kind=i1(nl_k),
         nl_body=i2(nl_b, 2),
         nl_par=f2(nl_p, NL_WIDTH),
         bl_body=i2(bl_b, 2),
-        bl_par=f2(bl_p, 5),
+        bl_par=f2(bl_p, BL_WIDTH),
         bl_exact=i1(bl_x),
         bl_sync=i1(bl_s),
         fc_body=i2(fc_b, 2),
-        fc_par=f2(fc_p, 3),
+        fc_par=f2(fc_p, FC_WIDTH),
         fc_src=i1(fc_s),
         fc_sync=i1(fc_y),
-        sy_int=i2(sy_i, 6),
-        sy_par=f2(sy_p, 6),
-        mesh_oil=f2(me_oil, oil_width),
+        sy_int=i2(sy_i, SY_INT_WIDTH),
+        sy_par=f2(sy_p, SY_WIDTH),
+        mesh_oil=f2(me_oil, OIL_WIDTH),
         pl_range=i2(pl_r, 2),
         coupling_kind=i1(kinds),
         coupling_local=i1(local),

@@ -48,8 +48,9 @@ from .elements import (
     TorsionalBacklash,
     ViscousLoad,
 )
-from .elements.clutch_damper import clutch_stage_region, clutch_torque_exact, clutch_torque_smoothed
-from .elements.gear_mesh import backlash_exact, backlash_region, backlash_smoothed
+from .elements.clutch_damper import CD_PHI, clutch_damper_law, clutch_stage_region
+from .elements.gear_mesh import MESH_K, MESH_XB, backlash_region, mesh_law
+from .elements.torsional_backlash import BL_K, BL_XB, backlash_law
 from .errors import ModelError
 from .kinematics import constrained_speeds
 from .signals import InitialState
@@ -94,20 +95,18 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
     """Deflection (rad for torsional, m for a mesh) at which coupling ``c`` carries ``transmitted``
     (transmitted torque T for shaft / clutch damper, mesh force F for a mesh)."""
     jc = cm.coupling_names.index(c.name)
-    exact = False
     if isinstance(c, TorsionalBacklash):
         j = int(cm.coupling_local[jc])
-        kb, xb, sig = float(cm.bl_par[j, 0]), float(cm.bl_par[j, 2]), float(cm.bl_par[j, 3])
+        p_bl = cm.bl_par[j]
+        xb = float(p_bl[BL_XB])
         if transmitted == 0.0:
             return 0.0
-        if kb == 0.0:
+        if p_bl[BL_K] == 0.0:
             raise ModelError(cm.model.source_path, f"couplings[{jc}]", "zero-stiffness backlash cannot carry the mean torque")
-        bl_exact = bool(cm.bl_exact[j])
+        bl_exact = int(cm.bl_exact[j])
 
         def torque_bl(d: float) -> float:
-            if bl_exact:
-                return kb * backlash_exact(d, xb, backlash_region(d, xb))[0]  # 003 eq. 6
-            return kb * backlash_smoothed(d, xb, sig)[0]  # 004 eq. 14
+            return backlash_law(d, 0.0, p_bl, bl_exact, backlash_region(d, xb))[0]  # 003 eq. 6 / 004 eq. 14
 
         return _invert(torque_bl, transmitted, max(xb, 1e-6) * 2)
     if isinstance(c, Shaft):
@@ -119,28 +118,26 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
         return transmitted / k
     if isinstance(c, ClutchDamper):
         j = int(cm.coupling_local[jc])
-        exact = bool(cm.clutch_exact[j])
-        k1, k2, phi, h1, h2, sig, sigv = (float(x) for x in cm.clutch_par[j])
+        cd_exact = int(cm.clutch_exact[j])
+        p_cd = cm.clutch_par[j]
+        phi = float(p_cd[CD_PHI])
 
         def torque(d: float) -> float:
-            if exact:
-                return clutch_torque_exact(d, k1, k2, phi, h1, h2, clutch_stage_region(d, phi), 0)[0]
-            return clutch_torque_smoothed(d, 0.0, k1, k2, phi, h1, h2, sig, sigv)[0]
+            return clutch_damper_law(d, 0.0, p_cd, cd_exact, clutch_stage_region(d, phi), 0)[0]  # 004 eq. 10-12
 
         return _invert(torque, transmitted, max(phi, 1e-3))
     assert isinstance(c, GearMesh)
     j = int(cm.coupling_local[jc])
-    exact = bool(cm.mesh_exact[j])
-    km, xb, sig = float(cm.mesh_par[j, 2]), float(cm.mesh_par[j, 4]), float(cm.mesh_par[j, 5])
+    me_exact = int(cm.mesh_exact[j])
+    p_me = cm.mesh_par[j]
+    km, xb = float(p_me[MESH_K]), float(p_me[MESH_XB])
     if transmitted == 0.0:
         return 0.0
     if km == 0.0:
         raise ModelError(cm.model.source_path, f"couplings[{jc}]", "zero-stiffness mesh cannot carry the mean torque")
 
     def force(d: float) -> float:
-        if exact:
-            return km * backlash_exact(d, xb, backlash_region(d, xb))[0]  # 004 eq. 13
-        return km * backlash_smoothed(d, xb, sig)[0]  # 004 eq. 14
+        return mesh_law(d, 0.0, km, p_me, me_exact, backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness
 
     return _invert(force, transmitted, max(xb, 1e-6) * 2)
 

@@ -1,7 +1,12 @@
 """Numba kernels: right-hand side, fixed-step RK4 and one exchange step (:func:`advance`).
 
 Pure functions over the flat arrays of :class:`~transmission_sim.model.compile.CompiledModel`
-(passed as the tuple ``m = cm.kernel_args()``); no globals, no allocation inside the substep loop.
+(passed as the named record ``m = cm.kernel_args()``, ``arrays.ModelArrays``); no mutable globals,
+no allocation inside the substep loop. Every array is read by name (``m.mesh_par``), every row
+column by its owner's constant (``MESH_K``, ``elements/gear_mesh.py``), every kind, phase and event
+by its name in ``codes.py``; each element family's torque and loss come from one law in its module
+(``shaft_law``, ``clutch_damper_law``, ``mesh_law``, ``backlash_law``, ``load_law``,
+``viscous_law``, ``nl_torque``), called by the right-hand side and by :func:`coupling_outputs`.
 
 State ``y = [theta_0 .. theta_{n-1}, omega_0 .. omega_{n-1}]`` (rad, rad/s), model body order;
 body index -1 is the housing (``ground``: angle and speed 0). Equations of motion:
@@ -13,13 +18,14 @@ the engine body evaluated at every RK4 stage against that body's own angle::
 The right-hand side is autonomous within a step (time enters through the angles and the step's
 held actuator inputs ``u``), so RK4 needs no time.
 
-Argument bundles (tuples, so that the signatures stay short):
+Argument records (named tuples, ``arrays.py``, so that the signatures stay short):
 
-- ``md`` int64 modes ``(mesh_mode, clutch_stage, clutch_dir, bl_mode, fc_mode, sy_phase)``;
-- ``fs`` float64 element states ``(fc_cap, bl_ref, sy_tc)``: friction capacity (N m) for the step,
-  dog-gap centre (rad) of each backlash row, time in cone contact (s) of each synchronizer;
-- ``inp`` the step's inputs ``(eng_body, eng_mean, eng_order, eng_amp, eng_phase, u)``;
-- ``sc`` scratch ``(lk_idx, lk_a, lk_r)`` of the locked-clutch solve.
+- ``m`` the model arrays (:class:`~transmission_sim.model.arrays.ModelArrays`);
+- ``md`` int64 modes (:class:`~transmission_sim.model.arrays.Modes`);
+- ``fs`` float64 element states (:class:`~transmission_sim.model.arrays.ElementStates`): friction
+  capacity (N m) for the step, dog-gap centre (rad) of each backlash row, time in cone contact (s);
+- ``inp`` the step's inputs (:class:`~transmission_sim.model.arrays.StepInputs`);
+- ``sc`` scratch of the locked-clutch solve (:class:`~transmission_sim.model.arrays.Scratch`).
 
 Exact forms (meshes with ``contact: exact``, clutch dampers with ``form: exact``, torsional
 backlash and dogs, friction clutches): the piecewise state of each such element is a *mode*
@@ -51,16 +57,70 @@ import math
 import numpy as np
 from numba import njit
 
-from .elements.clutch_damper import clutch_stage_region, clutch_torque_exact, clutch_torque_smoothed
-from .elements.gear_mesh import backlash_exact, backlash_region, backlash_smoothed, mesh_stiffness
+from .codes import (
+    BODY_A,
+    BODY_B,
+    EVENT_BACKLASH_CONTACT,
+    EVENT_BREAK_AWAY,
+    EVENT_CLUTCH_DIRECTION,
+    EVENT_CLUTCH_STAGE,
+    EVENT_MAX_EVENTS,
+    EVENT_MESH_CONTACT,
+    EVENT_SLIP_ZERO,
+    FRICTION_LOCKED,
+    KIND_BACKLASH,
+    KIND_CLUTCH,
+    KIND_DRAG,
+    KIND_LOAD,
+    KIND_MESH,
+    KIND_NL,
+    KIND_PLANETARY,
+    KIND_RELDRAG,
+    KIND_SHAFT,
+    KIND_SYNC,
+    SYNC_CONE,
+    SYNC_ENGAGED,
+    SYNC_FREE_FLY,
+    SYNC_NEUTRAL,
+    U_BRAKE,
+)
+from .elements.clutch_damper import CD_PHI, clutch_damper_law, clutch_stage_region
+from .elements.drag import viscous_law
+from .elements.friction_clutch import FC_KISS, FC_PER_PA
+from .elements.gear_mesh import (
+    MESH_BODY_C,
+    MESH_K,
+    MESH_RA,
+    MESH_RB,
+    MESH_RC,
+    MESH_XB,
+    backlash_region,
+    mesh_law,
+    mesh_stiffness,
+)
+from .elements.load_torque import load_law
 from .elements.nl_dispatch import nl_torque
-from .elements.oil_film import oil_film_force, oil_film_force_loss
-from .elements.shaft import shaft_torque
+from .elements.oil_film import OIL_A, OIL_B, OIL_HMIN, OIL_ON, oil_film_force_loss
+from .elements.planetary_set import PL_COUNT, PL_FIRST
+from .elements.shaft import shaft_law
+from .elements.synchronizer import (
+    SY_BACKLASH_ROW,
+    SY_CONE_M,
+    SY_CONE_TORQUE,
+    SY_DOG_M,
+    SY_DOG_PITCH,
+    SY_FRICTION_ROW,
+    SY_GEAR,
+    SY_RISE_S,
+    SY_SHAFT,
+    SY_SIDE,
+    SY_U,
+)
+from .elements.torsional_backlash import BL_XB, backlash_law
 
 __all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "refresh_modes", "rhs"]
 
 MAX_EVENTS = 8
-_U_BRAKE = 1  # compile.U_BRAKE
 
 
 @njit(cache=True, inline="always")
@@ -84,10 +144,54 @@ def _sign(x):
 
 
 @njit(cache=True, inline="always")
-def _damping_weight(hc, always):
-    """Weight of the viscous term: the contact weight ``hc`` of the backlash function, or 1 in the
-    gap too with ``damping: always`` (``always`` = 1.0; 003 eq. 1-3 write c outside f_b)."""
-    return hc + always * (1.0 - hc)
+def _mesh_delta(y, n, m, j, full):
+    """(delta (m), d delta/dt (m/s)) of mesh j: ``r_a theta_a - r_b theta_b`` (004 delta_3..5, own
+    positive directions), with ``full`` also ``+ r_c theta_c`` (planetary carrier; + 0 for none)."""
+    p = m.mesh_par[j]
+    a = m.mesh_body[j, BODY_A]
+    b = m.mesh_body[j, BODY_B]
+    d = p[MESH_RA] * y[a] - p[MESH_RB] * y[b]
+    dd = p[MESH_RA] * y[n + a] - p[MESH_RB] * y[n + b]
+    if full:
+        c3 = m.mesh_body[j, MESH_BODY_C]
+        d += p[MESH_RC] * _ang(y, c3)
+        dd += p[MESH_RC] * _spd(y, n, c3)
+    return d, dd
+
+
+@njit(cache=True, inline="always")
+def _mesh_force(y, n, m, md, j, full):
+    """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), backlash and
+    damping (``gear_mesh.mesh_law``), with ``full`` the oil film (002 eq. 7-9)."""
+    d, dd = _mesh_delta(y, n, m, j, full)
+    p = m.mesh_par[j]
+    i0 = m.mesh_harm_start[j]
+    i1 = m.mesh_harm_start[j + 1]
+    k = p[MESH_K]
+    if i1 > i0:
+        k = mesh_stiffness(y[m.mesh_body[j, BODY_A]], k, m.mesh_harm, i0, i1)  # 003 eq. 4
+    force, loss = mesh_law(d, dd, k, p, m.mesh_exact[j], md.mesh_mode[j])  # 004 eq. 13 / 14
+    if full and m.mesh_oil[j, OIL_ON] > 0.0:
+        f_oil, l_oil = oil_film_force_loss(d, dd, p[MESH_XB], m.mesh_oil[j, OIL_A], m.mesh_oil[j, OIL_B],
+                                           m.mesh_oil[j, OIL_HMIN])  # 002 eq. 7-9 # fmt: skip
+        force += f_oil
+        loss += l_oil
+    return force, loss
+
+
+@njit(cache=True, inline="always")
+def _backlash_rel(y, n, m, fs, j):
+    """(angle from the gap centre (rad), rate (rad/s)) of backlash row j."""
+    a = m.bl_body[j, BODY_A]
+    b = m.bl_body[j, BODY_B]
+    return y[a] - y[b] - fs.bl_ref[j], y[n + a] - y[n + b]
+
+
+@njit(cache=True, inline="always")
+def _backlash_active(m, md, j):
+    """A torsional backlash always; a synchronizer's dog row only with the dogs engaged."""
+    s = m.bl_sync[j]
+    return s < 0 or md.sy_phase[s] == SYNC_ENGAGED
 
 
 @njit(cache=True, _nrt=False)
@@ -125,33 +229,26 @@ def _rhs_fast(y, dy, mf, md, fs, inp, m):
     allocate nothing), so a call passes its ~50 arrays without a reference-count update each; with
     the updates, perf showed them at two thirds of the kernel's time."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, False)
-    inv_inertia = m[0]
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     for i in range(n):
-        dy[n + i] *= inv_inertia[i]
+        dy[n + i] *= m.inv_inertia[i]
 
 
 @njit(cache=True, inline="always")
 def _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc):
     """:func:`rhs` for any driveline: the common terms, the nl couplings and the friction rows."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, True)
-    inv_inertia = m[0]
-    nl_kind, nl_body, nl_par = m[17], m[18], m[19]
-    fc_body = m[24]
-    fc_mode = md[4]
-    fc_cap = fs[0]
-    u = inp[5]
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     # speed/angle couplings (elements/nl_dispatch.py)
-    for j in range(nl_kind.shape[0]):
-        a = nl_body[j, 0]
-        b = nl_body[j, 1]
-        t, _ = nl_torque(nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), nl_par[j], u)
+    for j in range(m.nl_kind.shape[0]):
+        a = m.nl_body[j, BODY_A]
+        b = m.nl_body[j, BODY_B]
+        t, _ = nl_torque(m.nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), m.nl_par[j], inp.u)
         if a >= 0:
             dy[n + a] -= t
         if b >= 0:
             dy[n + b] += t
-    _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, sc[0], sc[1], sc[2])  # + torques -> accelerations
+    _friction(dy, ft, m.fc_body, md.fc_mode, fs.fc_cap, m.inv_inertia, sc.lk_idx, sc.lk_a, sc.lk_r)  # + torques -> accelerations
 
 
 @njit(cache=True, inline="always")
@@ -159,110 +256,68 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
     """Torque sums in ``dy[n:]`` (and dy[:n] = speeds): engine, shafts, clutch dampers, meshes,
     drags, loads, torsional backlash and dogs; with ``full`` (a constant at each call site, so the
     compiler drops the dead code) also the planetary carrier terms and oil films of the meshes."""
-    inv_inertia = m[0]
-    shaft_body, shaft_par = m[1], m[2]
-    clutch_body, clutch_par, clutch_exact = m[3], m[4], m[5]
-    mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start = m[6], m[7], m[8], m[9], m[10]
-    drag_body, drag_par, reldrag_body, reldrag_par, load_body, load_par = m[11], m[12], m[13], m[14], m[15], m[16]
-    bl_body, bl_par, bl_exact, bl_sync = m[20], m[21], m[22], m[23]
-    mesh_oil = m[30]
-    mesh_mode, clutch_stage, clutch_dir, bl_mode, _, sy_phase = md
-    bl_ref = fs[1]
-    eng_body, eng_mean, eng_order, eng_amp, eng_phase, _ = inp
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     for i in range(n):
         dy[i] = y[n + i]
         dy[n + i] = 0.0
     # engine torque on the crank angle
-    th_e = y[eng_body]
-    te = eng_mean
-    for j in range(eng_order.shape[0]):
-        te += eng_amp[j] * math.sin(eng_order[j] * th_e + eng_phase[j])  # 004 eq. 21
-    dy[n + eng_body] += te
+    th_e = y[inp.eng_body]
+    te = inp.eng_mean
+    for j in range(inp.eng_order.shape[0]):
+        te += inp.eng_amp[j] * math.sin(inp.eng_order[j] * th_e + inp.eng_phase[j])  # 004 eq. 21
+    dy[n + inp.eng_body] += te
     # shafts
-    for j in range(shaft_body.shape[0]):
-        a = shaft_body[j, 0]
-        b = shaft_body[j, 1]
-        t = shaft_torque(y[a] - y[b], y[n + a] - y[n + b], shaft_par[j, 0], shaft_par[j, 1])
+    for j in range(m.shaft_body.shape[0]):
+        a = m.shaft_body[j, BODY_A]
+        b = m.shaft_body[j, BODY_B]
+        t, _ = shaft_law(y[a] - y[b], y[n + a] - y[n + b], m.shaft_par[j])
         dy[n + a] -= t  # tau_a = -T
         dy[n + b] += t  # tau_b = +T
     # clutch dampers
-    for j in range(clutch_body.shape[0]):
-        a = clutch_body[j, 0]
-        b = clutch_body[j, 1]
-        d = y[a] - y[b]
-        if clutch_exact[j]:
-            t, _ = clutch_torque_exact(
-                d, clutch_par[j, 0], clutch_par[j, 1], clutch_par[j, 2], clutch_par[j, 3], clutch_par[j, 4],
-                clutch_stage[j], clutch_dir[j],
-            )  # fmt: skip
-        else:
-            t, _ = clutch_torque_smoothed(
-                d, y[n + a] - y[n + b], clutch_par[j, 0], clutch_par[j, 1], clutch_par[j, 2], clutch_par[j, 3],
-                clutch_par[j, 4], clutch_par[j, 5], clutch_par[j, 6],
-            )  # fmt: skip
+    for j in range(m.clutch_body.shape[0]):
+        a = m.clutch_body[j, BODY_A]
+        b = m.clutch_body[j, BODY_B]
+        t, _ = clutch_damper_law(y[a] - y[b], y[n + a] - y[n + b], m.clutch_par[j], m.clutch_exact[j],
+                                 md.clutch_stage[j], md.clutch_dir[j])  # fmt: skip
         dy[n + a] -= t  # 004 eq. 15
         dy[n + b] += t  # 004 eq. 16
     # gear meshes (third body: planetary carrier)
-    for j in range(mesh_body.shape[0]):
-        a = mesh_body[j, 0]
-        b = mesh_body[j, 1]
-        c3 = mesh_body[j, 2]
-        ra = mesh_par[j, 0]
-        rb = mesh_par[j, 1]
-        rc = mesh_par[j, 6]
-        d = ra * y[a] - rb * y[b]  # 004 delta_3..5 (own positive directions)
-        dd = ra * y[n + a] - rb * y[n + b]
-        if full and c3 >= 0:
-            d += rc * y[c3]  # planetary mesh: carrier term
-            dd += rc * y[n + c3]
-        i0 = mesh_harm_start[j]
-        i1 = mesh_harm_start[j + 1]
-        k = mesh_par[j, 2]
-        if i1 > i0:
-            k = mesh_stiffness(y[a], k, mesh_harm, i0, i1)  # 003 eq. 4
-        if mesh_exact[j]:
-            f, hc = backlash_exact(d, mesh_par[j, 4], mesh_mode[j])  # 004 eq. 13
-        else:
-            f, hc = backlash_smoothed(d, mesh_par[j, 4], mesh_par[j, 5])  # 004 eq. 14
-        hc = _damping_weight(hc, mesh_par[j, 7])  # 003 eq. 1-3 with damping: always
-        force = k * f + mesh_par[j, 3] * dd * hc  # F = k f + c ddelta (in contact)
-        if full and mesh_oil[j, 0] > 0.0:
-            force += oil_film_force(d, dd, mesh_par[j, 4], mesh_oil[j, 1], mesh_oil[j, 2], mesh_oil[j, 3])  # 002 eq. 7-9
+    for j in range(m.mesh_body.shape[0]):
+        force, _ = _mesh_force(y, n, m, md, j, full)
         mf[j] = force
-        dy[n + a] -= ra * force  # 004 eq. 17: tau_a = -r_a F
-        dy[n + b] += rb * force  # 004 eq. 18: tau_b = +r_b F
-        if full and c3 >= 0:
-            dy[n + c3] -= rc * force  # tau_c = -(d delta / d theta_c) F
+        a = m.mesh_body[j, BODY_A]
+        b = m.mesh_body[j, BODY_B]
+        dy[n + a] -= m.mesh_par[j, MESH_RA] * force  # 004 eq. 17: tau_a = -r_a F
+        dy[n + b] += m.mesh_par[j, MESH_RB] * force  # 004 eq. 18: tau_b = +r_b F
+        if full:
+            c3 = m.mesh_body[j, MESH_BODY_C]
+            if c3 >= 0:
+                dy[n + c3] -= m.mesh_par[j, MESH_RC] * force  # tau_c = -(d delta / d theta_c) F
     # drags to ground
-    for j in range(drag_body.shape[0]):
-        i = drag_body[j]
-        dy[n + i] -= drag_par[j] * y[n + i]  # 004 eq. 22
+    for j in range(m.drag_body.shape[0]):
+        i = m.drag_body[j]
+        t, _ = viscous_law(y[n + i], m.drag_par[j])
+        dy[n + i] -= t  # 004 eq. 22
     # relative drags
-    for j in range(reldrag_body.shape[0]):
-        a = reldrag_body[j, 0]
-        b = reldrag_body[j, 1]
-        t = reldrag_par[j] * (y[n + a] - y[n + b])  # 004 eq. 23, T_D4 = -t on body_a
+    for j in range(m.reldrag_body.shape[0]):
+        a = m.reldrag_body[j, BODY_A]
+        b = m.reldrag_body[j, BODY_B]
+        t, _ = viscous_law(y[n + a] - y[n + b], m.reldrag_par[j])  # 004 eq. 23, T_D4 = -t on body_a
         dy[n + a] -= t
         dy[n + b] += t
     # loads
-    for j in range(load_body.shape[0]):
-        i = load_body[j]
-        dy[n + i] -= load_par[j, 0] + load_par[j, 1] * y[n + i]
+    for j in range(m.load_body.shape[0]):
+        i = m.load_body[j]
+        t, _ = load_law(y[n + i], m.load_par[j])
+        dy[n + i] -= t
     # torsional backlash and engaged dog teeth
-    for j in range(bl_body.shape[0]):
-        s = bl_sync[j]
-        if s >= 0 and sy_phase[s] != 3:
+    for j in range(m.bl_body.shape[0]):
+        if not _backlash_active(m, md, j):
             continue
-        a = bl_body[j, 0]
-        b = bl_body[j, 1]
-        d = y[a] - y[b] - bl_ref[j]
-        dd = y[n + a] - y[n + b]
-        if bl_exact[j]:
-            f, hc = backlash_exact(d, bl_par[j, 2], bl_mode[j])  # 003 eq. 6 in rotation
-        else:
-            f, hc = backlash_smoothed(d, bl_par[j, 2], bl_par[j, 3])  # 004 eq. 14 in rotation
-        t = bl_par[j, 0] * f + bl_par[j, 1] * dd * _damping_weight(hc, bl_par[j, 4])  # 003 eq. 1-3, clearance torque
+        d, dd = _backlash_rel(y, n, m, fs, j)
+        t, _ = backlash_law(d, dd, m.bl_par[j], m.bl_exact[j], md.bl_mode[j])  # 003 eq. 1-3, 6
+        a = m.bl_body[j, BODY_A]
+        b = m.bl_body[j, BODY_B]
         dy[n + a] -= t
         dy[n + b] += t
 
@@ -277,12 +332,12 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
     nlk = 0
     for j in range(fc_body.shape[0]):
         mode = fc_mode[j]
-        if mode == 0:
+        if mode == FRICTION_LOCKED:
             lk_idx[nlk] = j
             nlk += 1
             continue
-        a = fc_body[j, 0]
-        b = fc_body[j, 1]
+        a = fc_body[j, BODY_A]
+        b = fc_body[j, BODY_B]
         t = mode * fc_cap[j]  # Coulomb friction at the capacity (friction_clutch.py)
         ft[j] = t
         if a >= 0:
@@ -293,8 +348,8 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
         # locked rows: A lambda = -(free relative acceleration), A[p, q] = d(relacc_p)/d(lambda_q)
         for p in range(nlk):
             jp = lk_idx[p]
-            ap = fc_body[jp, 0]
-            bp = fc_body[jp, 1]
+            ap = fc_body[jp, BODY_A]
+            bp = fc_body[jp, BODY_B]
             acc = 0.0
             ia = 0.0
             ib = 0.0
@@ -307,8 +362,8 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
             lk_r[p] = -acc
             for q in range(nlk):
                 jq = lk_idx[q]
-                aq = fc_body[jq, 0]
-                bq = fc_body[jq, 1]
+                aq = fc_body[jq, BODY_A]
+                bq = fc_body[jq, BODY_B]
                 v = 0.0
                 if _same(ap, aq):
                     v -= ia
@@ -354,8 +409,8 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
             lk_r[p] = v / lk_a[p * nlk + p]
         for p in range(nlk):
             j = lk_idx[p]
-            a = fc_body[j, 0]
-            b = fc_body[j, 1]
+            a = fc_body[j, BODY_A]
+            b = fc_body[j, BODY_B]
             t = lk_r[p]
             ft[j] = t
             if a >= 0:
@@ -366,8 +421,8 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
         dy[n + i] *= inv_inertia[i]
     for p in range(nlk):  # locked: zero relative acceleration exactly, not just to round-off
         j = lk_idx[p]
-        a = fc_body[j, 0]
-        b = fc_body[j, 1]
+        a = fc_body[j, BODY_A]
+        b = fc_body[j, BODY_B]
         if b < 0:
             dy[n + a] = 0.0
         elif a < 0:
@@ -380,74 +435,56 @@ def _friction(dy, ft, fc_body, fc_mode, fc_cap, inv_inertia, lk_idx, lk_a, lk_r)
 def init_modes(y, md, fs, m):
     """Set the exact-form modes from the regions the state ``y`` lies in (locked clutches stay
     locked; a slipping one takes the sign of its slip)."""
-    inv_inertia = m[0]
-    clutch_body = m[3]
-    clutch_par = m[4]
-    mesh_body = m[6]
-    mesh_par = m[7]
-    bl_body, bl_par = m[20], m[21]
-    fc_body = m[24]
-    mesh_mode, clutch_stage, clutch_dir, bl_mode, fc_mode, _ = md
-    bl_ref = fs[1]
-    n = inv_inertia.shape[0]
-    for j in range(mesh_body.shape[0]):
-        a = mesh_body[j, 0]
-        b = mesh_body[j, 1]
-        d = mesh_par[j, 0] * y[a] - mesh_par[j, 1] * y[b] + mesh_par[j, 6] * _ang(y, mesh_body[j, 2])
-        mesh_mode[j] = backlash_region(d, mesh_par[j, 4])
-    for j in range(clutch_body.shape[0]):
-        a = clutch_body[j, 0]
-        b = clutch_body[j, 1]
-        clutch_stage[j] = clutch_stage_region(y[a] - y[b], clutch_par[j, 2])
-        clutch_dir[j] = _sign(y[n + a] - y[n + b])
-    for j in range(bl_body.shape[0]):
-        a = bl_body[j, 0]
-        b = bl_body[j, 1]
-        bl_mode[j] = backlash_region(y[a] - y[b] - bl_ref[j], bl_par[j, 2])
-    for j in range(fc_body.shape[0]):
-        w = _spd(y, n, fc_body[j, 0]) - _spd(y, n, fc_body[j, 1])
-        if fc_mode[j] != 0 and w != 0.0:
-            fc_mode[j] = _sign(w)
+    n = m.inv_inertia.shape[0]
+    for j in range(m.mesh_body.shape[0]):
+        d, _ = _mesh_delta(y, n, m, j, True)
+        md.mesh_mode[j] = backlash_region(d, m.mesh_par[j, MESH_XB])
+    for j in range(m.clutch_body.shape[0]):
+        a = m.clutch_body[j, BODY_A]
+        b = m.clutch_body[j, BODY_B]
+        md.clutch_stage[j] = clutch_stage_region(y[a] - y[b], m.clutch_par[j, CD_PHI])
+        md.clutch_dir[j] = _sign(y[n + a] - y[n + b])
+    for j in range(m.bl_body.shape[0]):
+        d, _ = _backlash_rel(y, n, m, fs, j)
+        md.bl_mode[j] = backlash_region(d, m.bl_par[j, BL_XB])
+    for j in range(m.fc_body.shape[0]):
+        w = _spd(y, n, m.fc_body[j, BODY_A]) - _spd(y, n, m.fc_body[j, BODY_B])
+        if md.fc_mode[j] != FRICTION_LOCKED and w != 0.0:
+            md.fc_mode[j] = _sign(w)
 
 
 @njit(cache=True)
 def _engage_dogs(y, s, md, fs, m):
-    """Synchronizer ``s`` enters phase 3: the dog gap nearest to the relative angle; a sleeve tooth
-    landing outside the clearance is indexed by the chamfers to the flank (touching, no overlap)."""
-    sy_int, sy_par, bl_par = m[28], m[29], m[21]
-    bl_mode, sy_phase = md[3], md[5]
-    bl_ref = fs[1]
-    g = sy_int[s, 0]
-    sh = sy_int[s, 1]
-    bj = sy_int[s, 5]
-    pitch = sy_par[s, 4]
+    """Synchronizer ``s`` enters phase SYNC_ENGAGED: the dog gap nearest to the relative angle; a
+    sleeve tooth landing outside the clearance is indexed by the chamfers to the flank (touching,
+    no overlap)."""
+    g = m.sy_int[s, SY_GEAR]
+    sh = m.sy_int[s, SY_SHAFT]
+    bj = m.sy_int[s, SY_BACKLASH_ROW]
+    pitch = m.sy_par[s, SY_DOG_PITCH]
     rel = y[g] - y[sh]
     ref = math.floor(rel / pitch + 0.5) * pitch  # centre of the nearest dog gap
-    b = bl_par[bj, 2]
+    b = m.bl_par[bj, BL_XB]
     off = rel - ref
     if off > b:
         ref = rel - b  # the chamfers index the gear until the flanks just touch
     elif off < -b:
         ref = rel + b
-    bl_ref[bj] = ref
-    bl_mode[bj] = backlash_region(rel - ref, bl_par[bj, 2])
-    sy_phase[s] = 3
+    fs.bl_ref[bj] = ref
+    md.bl_mode[bj] = backlash_region(rel - ref, m.bl_par[bj, BL_XB])
+    md.sy_phase[s] = SYNC_ENGAGED
 
 
 @njit(cache=True)
 def _lock(y, j, dy, mf, ft, md, fs, inp, m, sc):
     """Slip of friction row ``j`` reached zero: lock it if the holding torque fits the capacity
     (speeds set to their momentum-conserving common value), else reverse the slip."""
-    inv_inertia = m[0]
-    fc_body = m[24]
-    fc_mode = md[4]
-    fc_cap = fs[0]
-    n = inv_inertia.shape[0]
-    a = fc_body[j, 0]
-    b = fc_body[j, 1]
+    n = m.inv_inertia.shape[0]
+    a = m.fc_body[j, BODY_A]
+    b = m.fc_body[j, BODY_B]
     if a >= 0 and b >= 0:
-        ia = 1.0 / inv_inertia[a]
-        ib = 1.0 / inv_inertia[b]
+        ia = 1.0 / m.inv_inertia[a]
+        ib = 1.0 / m.inv_inertia[b]
         w = (ia * y[n + a] + ib * y[n + b]) / (ia + ib)
         y[n + a] = w
         y[n + b] = w
@@ -455,11 +492,11 @@ def _lock(y, j, dy, mf, ft, md, fs, inp, m, sc):
         y[n + a] = 0.0
     elif b >= 0:
         y[n + b] = 0.0
-    fc_mode[j] = 0
+    md.fc_mode[j] = FRICTION_LOCKED
     rhs(y, dy, mf, ft, md, fs, inp, m, sc)
     t = ft[j]
-    if abs(t) > fc_cap[j]:
-        fc_mode[j] = 1 if t > 0.0 else -1
+    if abs(t) > fs.fc_cap[j]:
+        md.fc_mode[j] = 1 if t > 0.0 else -1
 
 
 @njit(cache=True)
@@ -468,68 +505,62 @@ def refresh_modes(y, dy, mf, ft, md, fs, inp, m, sc, step_s):
     inputs ``u``, then the friction modes made consistent (slip sign; locked rows that cannot hold
     break away). A cone's axial force rises linearly over its ``cone_force_rise_s`` from the
     first step in contact (held per step)."""
-    inv_inertia = m[0]
-    fc_body, fc_par, fc_src, fc_sync = m[24], m[25], m[26], m[27]
-    sy_int, sy_par = m[28], m[29]
-    fc_mode, sy_phase = md[4], md[5]
-    fc_cap = fs[0]
-    sy_tc = fs[2]
-    u = inp[5]
-    n = inv_inertia.shape[0]
-    for s in range(sy_int.shape[0]):
-        g = sy_int[s, 0]
-        sh = sy_int[s, 1]
-        x = sy_int[s, 3] * u[sy_int[s, 2]]  # sleeve position seen from this gear (m)
-        x_cone = sy_par[s, 0]
-        x_dog = sy_par[s, 1]
-        ph = sy_phase[s]
-        was_cone = ph == 1
-        if ph == 3 and x < x_dog:
-            ph = 2  # dogs pulled out
-        if ph >= 1 and x < x_cone:
-            ph = 0  # back to neutral
+    u = inp.u
+    n = m.inv_inertia.shape[0]
+    for s in range(m.sy_int.shape[0]):
+        g = m.sy_int[s, SY_GEAR]
+        sh = m.sy_int[s, SY_SHAFT]
+        x = m.sy_int[s, SY_SIDE] * u[m.sy_int[s, SY_U]]  # sleeve position seen from this gear (m)
+        x_cone = m.sy_par[s, SY_CONE_M]
+        x_dog = m.sy_par[s, SY_DOG_M]
+        ph = md.sy_phase[s]
+        was_cone = ph == SYNC_CONE
+        if ph == SYNC_ENGAGED and x < x_dog:
+            ph = SYNC_FREE_FLY  # dogs pulled out
+        if ph != SYNC_NEUTRAL and x < x_cone:
+            ph = SYNC_NEUTRAL  # back to neutral
         w = y[n + g] - y[n + sh]
-        if ph == 0 and x >= x_cone:
-            ph = 1 if w != 0.0 else 2  # cone contact; nothing to synchronize at equal speeds
-        sy_phase[s] = ph
-        if ph == 2 and x >= x_dog:
+        if ph == SYNC_NEUTRAL and x >= x_cone:
+            ph = SYNC_CONE if w != 0.0 else SYNC_FREE_FLY  # cone contact; nothing to synchronize at equal speeds
+        md.sy_phase[s] = ph
+        if ph == SYNC_FREE_FLY and x >= x_dog:
             _engage_dogs(y, s, md, fs, m)
-        fj = sy_int[s, 4]
-        if sy_phase[s] == 1:
+        fj = m.sy_int[s, SY_FRICTION_ROW]
+        if md.sy_phase[s] == SYNC_CONE:
             if not was_cone:
-                sy_tc[s] = 0.0  # cone contact starts: the fork force builds up from zero
-            sy_tc[s] += step_s
-            rise = sy_par[s, 5]
-            frac = 1.0 if rise <= 0.0 else min(1.0, sy_tc[s] / rise)
-            fc_cap[fj] = frac * sy_par[s, 3]  # T_cone = mu F R / sin(alpha), F rising over cone_force_rise_s
+                fs.sy_tc[s] = 0.0  # cone contact starts: the fork force builds up from zero
+            fs.sy_tc[s] += step_s
+            rise = m.sy_par[s, SY_RISE_S]
+            frac = 1.0 if rise <= 0.0 else min(1.0, fs.sy_tc[s] / rise)
+            fs.fc_cap[fj] = frac * m.sy_par[s, SY_CONE_TORQUE]  # T_cone = mu F R / sin(alpha), F rising over cone_force_rise_s
         else:
-            fc_cap[fj] = 0.0
-        fc_mode[fj] = 1 if w >= 0.0 else -1  # a cone never locks: it releases (event kind 4)
-    for j in range(fc_body.shape[0]):
-        src = fc_src[j]
-        if src == _U_BRAKE:
-            fc_cap[j] = max(0.0, fc_par[j, 1] * u[_U_BRAKE])  # brake: torque per pressure * p
+            fs.fc_cap[fj] = 0.0
+        md.fc_mode[fj] = 1 if w >= 0.0 else -1  # a cone never locks: it releases (EVENT_SLIP_ZERO)
+    for j in range(m.fc_body.shape[0]):
+        src = m.fc_src[j]
+        if src == U_BRAKE:
+            fs.fc_cap[j] = max(0.0, m.fc_par[j, FC_PER_PA] * u[U_BRAKE])  # brake: torque per pressure * p
         elif src >= 0:
-            fc_cap[j] = max(0.0, u[src] + fc_par[j, 0])  # commanded capacity + kiss-point offset
-        if fc_sync[j] < 0:
-            w = _spd(y, n, fc_body[j, 0]) - _spd(y, n, fc_body[j, 1])
-            if w != 0.0 and fc_mode[j] != 0:
-                fc_mode[j] = _sign(w)
+            fs.fc_cap[j] = max(0.0, u[src] + m.fc_par[j, FC_KISS])  # commanded capacity + kiss-point offset
+        if m.fc_sync[j] < 0:
+            w = _spd(y, n, m.fc_body[j, BODY_A]) - _spd(y, n, m.fc_body[j, BODY_B])
+            if w != 0.0 and md.fc_mode[j] != FRICTION_LOCKED:
+                md.fc_mode[j] = _sign(w)
             elif w == 0.0:
-                fc_mode[j] = 0  # try to hold; released below if it cannot
-    for _ in range(fc_body.shape[0] + 1):
+                md.fc_mode[j] = FRICTION_LOCKED  # try to hold; released below if it cannot
+    for _ in range(m.fc_body.shape[0] + 1):
         rhs(y, dy, mf, ft, md, fs, inp, m, sc)
         worst = -1
         excess = 0.0
-        for j in range(fc_body.shape[0]):
-            if fc_mode[j] == 0:
-                e = abs(ft[j]) - fc_cap[j]
+        for j in range(m.fc_body.shape[0]):
+            if md.fc_mode[j] == FRICTION_LOCKED:
+                e = abs(ft[j]) - fs.fc_cap[j]
                 if e > excess:
                     excess = e
                     worst = j
         if worst < 0:
             break
-        fc_mode[worst] = 1 if ft[worst] > 0.0 else -1
+        md.fc_mode[worst] = 1 if ft[worst] > 0.0 else -1
 
 
 @njit(cache=True, inline="always")
@@ -624,17 +655,15 @@ def _rk4_of(fast, y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
 
 
 @njit(cache=True, inline="always")
-def _record(y, dy, mf, row, out_disp, out_vel, out_acc, out_force, mesh_body, mesh_par, n):
-    for j in range(mesh_body.shape[0]):
-        a = mesh_body[j, 0]
-        b = mesh_body[j, 1]
-        c3 = mesh_body[j, 2]
-        ra = mesh_par[j, 0]
-        rb = mesh_par[j, 1]
-        rc = mesh_par[j, 6]
-        out_disp[row, j] = ra * y[a] - rb * y[b] + rc * _ang(y, c3)
-        out_vel[row, j] = ra * y[n + a] - rb * y[n + b] + rc * _spd(y, n, c3)
-        out_acc[row, j] = ra * dy[n + a] - rb * dy[n + b] + rc * _spd(dy, n, c3)
+def _record(y, dy, mf, row, out_disp, out_vel, out_acc, out_force, m, n):
+    """Mesh sample ``row``: delta, its rate (state ``y``), its acceleration (derivative ``dy``) and
+    the mesh force of every mesh."""
+    for j in range(m.mesh_body.shape[0]):
+        d, dd = _mesh_delta(y, n, m, j, True)
+        _, ddd = _mesh_delta(dy, n, m, j, True)  # dy = (speeds, accelerations): the rate of dd
+        out_disp[row, j] = d
+        out_vel[row, j] = dd
+        out_acc[row, j] = ddd
         out_force[row, j] = mf[j]
 
 
@@ -652,101 +681,83 @@ def _contact_root(g0, v0, g1, v1, xb, mode, r):
 
 @njit(cache=True, _nrt=False)
 def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
-    """Earliest mode switch in the trial step y -> y1; ev = (kind, index, new mode). Returns s or 2.
+    """Earliest mode switch in the trial step y -> y1; ev = (EVENT_* kind, index, new mode).
+    Returns s or 2 (none).
 
-    Kinds: 0 mesh contact, 1 clutch-damper stage, 2 clutch-damper direction, 3 backlash / dog
-    contact, 4 friction slip reaches zero, 5 locked friction breaks away."""
-    inv_inertia = m[0]
-    clutch_body, clutch_par, clutch_exact = m[3], m[4], m[5]
-    mesh_body, mesh_par, mesh_exact = m[6], m[7], m[8]
-    bl_body, bl_par, bl_exact, bl_sync = m[20], m[21], m[22], m[23]
-    fc_body, fc_sync = m[24], m[27]
-    mesh_mode, clutch_stage, clutch_dir, bl_mode, fc_mode, sy_phase = md
-    fc_cap = fs[0]
-    bl_ref = fs[1]
-    n = inv_inertia.shape[0]
+    Kinds (codes.py): mesh contact, clutch-damper stage, clutch-damper direction, backlash / dog
+    contact, friction slip reaches zero, locked friction breaks away."""
+    n = m.inv_inertia.shape[0]
     best = 2.0
-    for j in range(mesh_body.shape[0]):
-        if not mesh_exact[j]:
+    for j in range(m.mesh_body.shape[0]):
+        if not m.mesh_exact[j]:
             continue
-        a = mesh_body[j, 0]
-        b = mesh_body[j, 1]
-        c3 = mesh_body[j, 2]
-        ra = mesh_par[j, 0]
-        rb = mesh_par[j, 1]
-        rc = mesh_par[j, 6]
-        xb = mesh_par[j, 4]
-        d1 = ra * y1[a] - rb * y1[b] + rc * _ang(y1, c3)
+        xb = m.mesh_par[j, MESH_XB]
+        d1, v1 = _mesh_delta(y1, n, m, j, True)
         r = backlash_region(d1, xb)
-        mode = mesh_mode[j]
+        mode = md.mesh_mode[j]
         if r == mode:
             continue
-        g0 = ra * y[a] - rb * y[b] + rc * _ang(y, c3)
-        v0 = (ra * y[n + a] - rb * y[n + b] + rc * _spd(y, n, c3)) * rem
-        v1 = (ra * y1[n + a] - rb * y1[n + b] + rc * _spd(y1, n, c3)) * rem
-        s = _contact_root(g0, v0, d1, v1, xb, mode, r)
+        g0, v0 = _mesh_delta(y, n, m, j, True)
+        s = _contact_root(g0, v0 * rem, d1, v1 * rem, xb, mode, r)
         if s < best:
             best = s
-            ev[0] = 0
+            ev[0] = EVENT_MESH_CONTACT
             ev[1] = j
             ev[2] = mode + (1 if r > mode else -1)
-    for j in range(clutch_body.shape[0]):
-        if not clutch_exact[j]:
+    for j in range(m.clutch_body.shape[0]):
+        if not m.clutch_exact[j]:
             continue
-        a = clutch_body[j, 0]
-        b = clutch_body[j, 1]
-        phi = clutch_par[j, 2]
+        a = m.clutch_body[j, BODY_A]
+        b = m.clutch_body[j, BODY_B]
+        phi = m.clutch_par[j, CD_PHI]
         d1 = y1[a] - y1[b]
         r = clutch_stage_region(d1, phi)
-        mode = clutch_stage[j]
+        mode = md.clutch_stage[j]
         if r != mode:
             s = _contact_root(y[a] - y[b], (y[n + a] - y[n + b]) * rem, d1, (y1[n + a] - y1[n + b]) * rem, phi, mode, r)
             if s < best:
                 best = s
-                ev[0] = 1
+                ev[0] = EVENT_CLUTCH_STAGE
                 ev[1] = j
                 ev[2] = mode + (1 if r > mode else -1)
         dv1 = y1[n + a] - y1[n + b]
         rd = _sign(dv1)
-        if rd != 0 and rd != clutch_dir[j]:
+        if rd != 0 and rd != md.clutch_dir[j]:
             g0 = y[n + a] - y[n + b]
-            if clutch_dir[j] == 0:
+            if md.clutch_dir[j] == 0:
                 s = 0.0
             else:
                 s = hermite_root(g0, (f0[n + a] - f0[n + b]) * rem, dv1, (f1[n + a] - f1[n + b]) * rem)
             if s < best:
                 best = s
-                ev[0] = 2
+                ev[0] = EVENT_CLUTCH_DIRECTION
                 ev[1] = j
                 ev[2] = rd
-    for j in range(bl_body.shape[0]):
-        sy = bl_sync[j]
-        if (sy >= 0 and sy_phase[sy] != 3) or not bl_exact[j]:
+    for j in range(m.bl_body.shape[0]):
+        if not _backlash_active(m, md, j) or not m.bl_exact[j]:
             continue
-        a = bl_body[j, 0]
-        b = bl_body[j, 1]
-        xb = bl_par[j, 2]
-        d1 = y1[a] - y1[b] - bl_ref[j]
+        xb = m.bl_par[j, BL_XB]
+        d1, v1 = _backlash_rel(y1, n, m, fs, j)
         r = backlash_region(d1, xb)
-        mode = bl_mode[j]
+        mode = md.bl_mode[j]
         if r == mode:
             continue
-        g0 = y[a] - y[b] - bl_ref[j]
-        s = _contact_root(g0, (y[n + a] - y[n + b]) * rem, d1, (y1[n + a] - y1[n + b]) * rem, xb, mode, r)
+        g0, v0 = _backlash_rel(y, n, m, fs, j)
+        s = _contact_root(g0, v0 * rem, d1, v1 * rem, xb, mode, r)
         if s < best:
             best = s
-            ev[0] = 3
+            ev[0] = EVENT_BACKLASH_CONTACT
             ev[1] = j
             ev[2] = mode + (1 if r > mode else -1)
-    for j in range(fc_body.shape[0]):
-        mode = fc_mode[j]
-        sy = fc_sync[j]
-        cap = fc_cap[j]
-        a = fc_body[j, 0]
-        b = fc_body[j, 1]
-        if mode != 0:
+    for j in range(m.fc_body.shape[0]):
+        mode = md.fc_mode[j]
+        sy = m.fc_sync[j]
+        cap = fs.fc_cap[j]
+        a = m.fc_body[j, BODY_A]
+        b = m.fc_body[j, BODY_B]
+        if mode != FRICTION_LOCKED:
             if sy >= 0:
-                if sy_phase[sy] != 1:
+                if md.sy_phase[sy] != SYNC_CONE:
                     continue
             elif cap == 0.0:
                 continue  # open: no torque, its slip direction is re-derived at the next step
@@ -759,9 +770,9 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
             s = hermite_root(g0, v0, w1, v1) if w1 != 0.0 else 1.0
             if s < best:
                 best = s
-                ev[0] = 4
+                ev[0] = EVENT_SLIP_ZERO
                 ev[1] = j
-                ev[2] = 0
+                ev[2] = FRICTION_LOCKED
         else:
             t1 = abs(ft1[j])
             if t1 <= cap:
@@ -770,7 +781,7 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
             s = (cap - t0) / (t1 - t0) if (t0 < cap and t1 > t0) else 0.0
             if s < best:
                 best = s
-                ev[0] = 5
+                ev[0] = EVENT_BREAK_AWAY
                 ev[1] = j
                 ev[2] = 1 if ft1[j] > 0.0 else -1
     return best
@@ -779,33 +790,28 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
 @njit(cache=True)
 def _apply_event(y, ev, k1, mf0, ft0, md, fs, inp, m, sc):
     """Switch the mode named by ``ev`` at state ``y``."""
-    sy_int, sy_par = m[28], m[29]
-    fc_sync = m[27]
-    mesh_mode, clutch_stage, clutch_dir, bl_mode, fc_mode, sy_phase = md
-    fc_cap = fs[0]
-    u = inp[5]
     kind = ev[0]
     j = ev[1]
-    if kind == 0:
-        mesh_mode[j] = ev[2]
-    elif kind == 1:
-        clutch_stage[j] = ev[2]
-    elif kind == 2:
-        clutch_dir[j] = ev[2]
-    elif kind == 3:
-        bl_mode[j] = ev[2]
-    elif kind == 4:
-        s = fc_sync[j]
+    if kind == EVENT_MESH_CONTACT:
+        md.mesh_mode[j] = ev[2]
+    elif kind == EVENT_CLUTCH_STAGE:
+        md.clutch_stage[j] = ev[2]
+    elif kind == EVENT_CLUTCH_DIRECTION:
+        md.clutch_dir[j] = ev[2]
+    elif kind == EVENT_BACKLASH_CONTACT:
+        md.bl_mode[j] = ev[2]
+    elif kind == EVENT_SLIP_ZERO:
+        s = m.fc_sync[j]
         if s >= 0:  # speeds matched: the blocker ring releases the sleeve, the cone opens
-            sy_phase[s] = 2
-            fc_cap[j] = 0.0
-            fc_mode[j] = -fc_mode[j]
-            if sy_int[s, 3] * u[sy_int[s, 2]] >= sy_par[s, 1]:
+            md.sy_phase[s] = SYNC_FREE_FLY
+            fs.fc_cap[j] = 0.0
+            md.fc_mode[j] = -md.fc_mode[j]
+            if m.sy_int[s, SY_SIDE] * inp.u[m.sy_int[s, SY_U]] >= m.sy_par[s, SY_DOG_M]:
                 _engage_dogs(y, s, md, fs, m)
         else:
             _lock(y, j, k1, mf0, ft0, md, fs, inp, m, sc)
-    else:
-        fc_mode[j] = ev[2]
+    else:  # EVENT_BREAK_AWAY
+        md.fc_mode[j] = ev[2]
 
 
 @njit(cache=True)
@@ -816,38 +822,32 @@ def advance(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, 
     ``out_*`` buffers, shape (n_sub // sub_per_sample, n_meshes)) is taken at the start of substep
     ``q * sub_per_sample``, i.e. at ``t_step_start + q * sample_period``. The modes in ``md`` and the
     element states in ``fs`` are updated in place. Returns the number of mode switches located;
-    ``ev_count`` (int64, 7) accumulates them by kind (``_find_event``; index 6: substeps that hit
-    ``MAX_EVENTS``).
+    ``ev_count`` (int64, ``codes.N_EVENT_COUNTS``) accumulates them by ``EVENT_*`` kind
+    (``_find_event``; ``EVENT_MAX_EVENTS``: substeps that hit ``MAX_EVENTS``).
     """
-    inv_inertia = m[0]
-    clutch_exact = m[5]
-    mesh_body = m[6]
-    mesh_exact = m[8]
-    bl_exact = m[22]
-    fc_body = m[24]
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     ny = 2 * n
-    nm = mesh_body.shape[0]
-    nf = fc_body.shape[0]
+    nm = m.mesh_body.shape[0]
+    nf = m.fc_body.shape[0]
     work = np.empty((8, ny))
     mfw = np.empty((3, max(nm, 1)))
     ftw = np.zeros((3, max(nf, 1)))
     ev = np.zeros(3, dtype=np.int64)
     refresh_modes(y, work[0], mfw[0], ftw[0], md, fs, inp, m, sc, n_sub * h)
     # no friction rows, nl elements, carriers or oil films: _rhs_fast
-    fast = nf == 0 and m[17].shape[0] == 0 and m[30][:, 0].sum() == 0.0
+    fast = nf == 0 and m.nl_kind.shape[0] == 0 and m.mesh_oil[:, OIL_ON].sum() == 0.0
     for j in range(nm):
-        if mesh_body[j, 2] >= 0:
+        if m.mesh_body[j, MESH_BODY_C] >= 0:
             fast = False
     exact = not fast
     for j in range(nm):
-        if mesh_exact[j]:
+        if m.mesh_exact[j]:
             exact = True
-    for j in range(clutch_exact.shape[0]):
-        if clutch_exact[j]:
+    for j in range(m.clutch_exact.shape[0]):
+        if m.clutch_exact[j]:
             exact = True
-    for j in range(bl_exact.shape[0]):
-        if bl_exact[j]:
+    for j in range(m.bl_exact.shape[0]):
+        if m.bl_exact[j]:
             exact = True
     return _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force,
                       ev_count, fast, exact, work, mfw, ftw, ev)
@@ -862,14 +862,10 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
     substep cost more reference-count updates than the right-hand side itself (perf, seed 004 model:
     advance 164 -> 73 us per 1 ms step of 100 substeps; dct_upshift_1_to_4 integrator alone
     real-time factor 1.56 -> 5.76)."""
-    inv_inertia = m[0]
-    mesh_body = m[6]
-    mesh_par = m[7]
-    fc_body = m[24]
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     ny = 2 * n
-    nm = mesh_body.shape[0]
-    nf = fc_body.shape[0]
+    nm = m.mesh_body.shape[0]
+    nf = m.fc_body.shape[0]
     k1 = work[0]
     k2 = work[1]
     k3 = work[2]
@@ -903,8 +899,7 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
                 _rhs_fast(yt, ks, mf0 if stage == 0 else mfs, md, fs, inp, m)
                 if stage == 0:
                     if i % sub_per_sample == 0:
-                        _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force,
-                                mesh_body, mesh_par, n)  # fmt: skip
+                        _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, m, n)
                     for q in range(ny):
                         acc4[q] = k1[q]
                 else:
@@ -918,7 +913,7 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
     _rhs_of(fast, y, k1, mf0, ft0, md, fs, inp, m, sc)
     for i in range(n_sub):
         if i % sub_per_sample == 0:
-            _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, mesh_body, mesh_par, n)
+            _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, m, n)
         rem = h
         nev = 0
         while True:
@@ -929,7 +924,7 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
                 for q in range(ny):
                     y[q] = y1[q]
                 if s <= 1.5:  # too many switches in one substep: accept the end state's modes
-                    ev_count[6] += 1
+                    ev_count[EVENT_MAX_EVENTS] += 1
                     init_modes(y, md, fs, m)
                     _rhs_of(fast, y, k1, mf0, ft0, md, fs, inp, m, sc)
                 else:
@@ -955,126 +950,68 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
 
 
 @njit(cache=True)
-def coupling_outputs(y, md, fs, inp, m, sc, coupling_kind, coupling_local, pl_range, out_torque, out_loss):
-    """Transmitted torque T (N m) and loss power (W) of every coupling at state ``y`` (model order).
+def coupling_outputs(y, md, fs, inp, m, sc, out_torque, out_loss):
+    """Transmitted torque T (N m) and loss power (W) of every coupling at state ``y`` (model order),
+    from the same laws as the right-hand side.
 
     Signs per docs/internal_api.md: T = -tau_a (mesh: r_a*F; drag/load: torque taken from the body;
     planetary set: torque on the sun; synchronizer: cone + dog torque from the gear to the shaft).
     """
-    inv_inertia = m[0]
-    shaft_body, shaft_par = m[1], m[2]
-    clutch_body, clutch_par, clutch_exact = m[3], m[4], m[5]
-    mesh_body, mesh_par, mesh_exact = m[6], m[7], m[8]
-    drag_body, drag_par, reldrag_body, reldrag_par, load_body, load_par = m[11], m[12], m[13], m[14], m[15], m[16]
-    nl_kind, nl_body, nl_par = m[17], m[18], m[19]
-    bl_body, bl_par, bl_exact, bl_sync = m[20], m[21], m[22], m[23]
-    fc_body = m[24]
-    sy_int = m[28]
-    mesh_oil = m[30]
-    mesh_mode, clutch_stage, clutch_dir, bl_mode, _, sy_phase = md
-    bl_ref = fs[1]
-    u = inp[5]
-    n = inv_inertia.shape[0]
+    n = m.inv_inertia.shape[0]
     dy = np.empty(2 * n)
-    mf = np.empty(max(mesh_body.shape[0], 1))
-    ft = np.zeros(max(fc_body.shape[0], 1))
-    rhs(y, dy, mf, ft, md, fs, inp, m, sc)
-    for c in range(coupling_kind.shape[0]):
-        kind = coupling_kind[c]
-        j = coupling_local[c]
-        if kind == 0:
-            a = shaft_body[j, 0]
-            b = shaft_body[j, 1]
-            dv = y[n + a] - y[n + b]
-            out_torque[c] = shaft_torque(y[a] - y[b], dv, shaft_par[j, 0], shaft_par[j, 1])
-            out_loss[c] = shaft_par[j, 1] * dv * dv
-        elif kind == 1:
-            a = clutch_body[j, 0]
-            b = clutch_body[j, 1]
-            d = y[a] - y[b]
-            dv = y[n + a] - y[n + b]
-            if clutch_exact[j]:
-                t, t2 = clutch_torque_exact(
-                    d, clutch_par[j, 0], clutch_par[j, 1], clutch_par[j, 2], clutch_par[j, 3], clutch_par[j, 4],
-                    clutch_stage[j], clutch_dir[j],
-                )  # fmt: skip
-            else:
-                t, t2 = clutch_torque_smoothed(
-                    d, dv, clutch_par[j, 0], clutch_par[j, 1], clutch_par[j, 2], clutch_par[j, 3], clutch_par[j, 4],
-                    clutch_par[j, 5], clutch_par[j, 6],
-                )  # fmt: skip
-            out_torque[c] = t
-            out_loss[c] = t2 * dv  # friction part only (clutch_damper.py)
-        elif kind == 2 or kind == 10:
-            j0 = j if kind == 2 else pl_range[j, 0]
-            j1 = j0 + 1 if kind == 2 else j0 + pl_range[j, 1]
-            tq = 0.0
-            loss = 0.0
+    mf = np.empty(max(m.mesh_body.shape[0], 1))
+    ft = np.zeros(max(m.fc_body.shape[0], 1))
+    rhs(y, dy, mf, ft, md, fs, inp, m, sc)  # mesh forces and friction torques (locked: constraint torques)
+    for c in range(m.coupling_kind.shape[0]):
+        kind = m.coupling_kind[c]
+        j = m.coupling_local[c]
+        tq = 0.0
+        loss = 0.0
+        if kind == KIND_SHAFT:
+            a = m.shaft_body[j, BODY_A]
+            b = m.shaft_body[j, BODY_B]
+            tq, loss = shaft_law(y[a] - y[b], y[n + a] - y[n + b], m.shaft_par[j])
+        elif kind == KIND_CLUTCH:
+            a = m.clutch_body[j, BODY_A]
+            b = m.clutch_body[j, BODY_B]
+            tq, loss = clutch_damper_law(y[a] - y[b], y[n + a] - y[n + b], m.clutch_par[j], m.clutch_exact[j],
+                                         md.clutch_stage[j], md.clutch_dir[j])  # friction part only # fmt: skip
+        elif kind == KIND_MESH or kind == KIND_PLANETARY:
+            j0 = j if kind == KIND_MESH else m.pl_range[j, PL_FIRST]
+            j1 = j0 + 1 if kind == KIND_MESH else j0 + m.pl_range[j, PL_COUNT]
             for q in range(j0, j1):
-                a = mesh_body[q, 0]
-                b = mesh_body[q, 1]
-                c3 = mesh_body[q, 2]
-                ra = mesh_par[q, 0]
-                dd = ra * y[n + a] - mesh_par[q, 1] * y[n + b] + mesh_par[q, 6] * _spd(y, n, c3)
-                d = ra * y[a] - mesh_par[q, 1] * y[b] + mesh_par[q, 6] * _ang(y, c3)
-                if mesh_exact[q]:
-                    _, hc = backlash_exact(d, mesh_par[q, 4], mesh_mode[q])
-                else:
-                    _, hc = backlash_smoothed(d, mesh_par[q, 4], mesh_par[q, 5])
-                if kind == 2 or (q - j0) % 2 == 0:  # planetary: the sun meshes (even rows)
-                    tq += ra * mf[q]
-                loss += mesh_par[q, 3] * dd * dd * _damping_weight(hc, mesh_par[q, 7])
-                if mesh_oil[q, 0] > 0.0:
-                    loss += oil_film_force_loss(d, dd, mesh_par[q, 4], mesh_oil[q, 1], mesh_oil[q, 2], mesh_oil[q, 3])[1]
-            out_torque[c] = tq
-            out_loss[c] = loss
-        elif kind == 3:
-            i = drag_body[j]
-            out_torque[c] = drag_par[j] * y[n + i]
-            out_loss[c] = drag_par[j] * y[n + i] * y[n + i]
-        elif kind == 4:
-            a = reldrag_body[j, 0]
-            b = reldrag_body[j, 1]
-            dv = y[n + a] - y[n + b]
-            out_torque[c] = reldrag_par[j] * dv
-            out_loss[c] = reldrag_par[j] * dv * dv
-        elif kind == 5:
-            i = load_body[j]
-            t = load_par[j, 0] + load_par[j, 1] * y[n + i]
-            out_torque[c] = t
-            out_loss[c] = t * y[n + i]
-        elif kind == 6:
-            a = nl_body[j, 0]
-            b = nl_body[j, 1]
-            t, loss = nl_torque(nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), nl_par[j], u)
-            out_torque[c] = t
-            out_loss[c] = loss
-        elif kind == 7 or kind == 9:
-            tq = 0.0
-            loss = 0.0
-            bj = j if kind == 7 else sy_int[j, 5]
-            if kind == 9:
-                fj = sy_int[j, 4]
-                w = y[n + fc_body[fj, 0]] - y[n + fc_body[fj, 1]]
+                if kind == KIND_MESH or (q - j0) % 2 == 0:  # planetary: the sun meshes (even rows)
+                    tq += m.mesh_par[q, MESH_RA] * mf[q]
+                loss += _mesh_force(y, n, m, md, q, True)[1]
+        elif kind == KIND_DRAG:
+            tq, loss = viscous_law(y[n + m.drag_body[j]], m.drag_par[j])
+        elif kind == KIND_RELDRAG:
+            a = m.reldrag_body[j, BODY_A]
+            b = m.reldrag_body[j, BODY_B]
+            tq, loss = viscous_law(y[n + a] - y[n + b], m.reldrag_par[j])
+        elif kind == KIND_LOAD:
+            tq, loss = load_law(y[n + m.load_body[j]], m.load_par[j])
+        elif kind == KIND_NL:
+            a = m.nl_body[j, BODY_A]
+            b = m.nl_body[j, BODY_B]
+            tq, loss = nl_torque(m.nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), m.nl_par[j],
+                                 inp.u)  # fmt: skip
+        elif kind == KIND_BACKLASH or kind == KIND_SYNC:
+            bj = j if kind == KIND_BACKLASH else m.sy_int[j, SY_BACKLASH_ROW]
+            if kind == KIND_SYNC:
+                fj = m.sy_int[j, SY_FRICTION_ROW]
+                w = y[n + m.fc_body[fj, BODY_A]] - y[n + m.fc_body[fj, BODY_B]]
                 tq += ft[fj]
                 loss += ft[fj] * w
-            sy = bl_sync[bj]
-            if sy < 0 or sy_phase[sy] == 3:
-                a = bl_body[bj, 0]
-                b = bl_body[bj, 1]
-                d = y[a] - y[b] - bl_ref[bj]
-                dd = y[n + a] - y[n + b]
-                if bl_exact[bj]:
-                    f, hc = backlash_exact(d, bl_par[bj, 2], bl_mode[bj])
-                else:
-                    f, hc = backlash_smoothed(d, bl_par[bj, 2], bl_par[bj, 3])
-                hd = _damping_weight(hc, bl_par[bj, 4])
-                tq += bl_par[bj, 0] * f + bl_par[bj, 1] * dd * hd
-                loss += bl_par[bj, 1] * dd * dd * hd
-            out_torque[c] = tq
-            out_loss[c] = loss
-        else:  # friction clutch / brake
-            a = fc_body[j, 0]
-            b = fc_body[j, 1]
-            out_torque[c] = ft[j]
-            out_loss[c] = ft[j] * (_spd(y, n, a) - _spd(y, n, b))
+            if _backlash_active(m, md, bj):
+                d, dd = _backlash_rel(y, n, m, fs, bj)
+                t_bl, l_bl = backlash_law(d, dd, m.bl_par[bj], m.bl_exact[bj], md.bl_mode[bj])
+                tq += t_bl
+                loss += l_bl
+        else:  # KIND_FRICTION: clutch / brake
+            a = m.fc_body[j, BODY_A]
+            b = m.fc_body[j, BODY_B]
+            tq = ft[j]
+            loss = ft[j] * (_spd(y, n, a) - _spd(y, n, b))
+        out_torque[c] = tq
+        out_loss[c] = loss

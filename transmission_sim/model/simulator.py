@@ -26,7 +26,13 @@ import warnings
 
 import numpy as np
 
+from .arrays import ElementStates, Modes, Scratch, StepInputs
+from .codes import FRICTION_LOCKED, N_EVENT_COUNTS, U_TORQUE_REQUEST
 from .compile import CompiledModel
+from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
+from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
+from .elements.shaft import SHAFT_C, SHAFT_K
+from .elements.torsional_backlash import BL_C, BL_K
 from .errors import ModelError
 from .actuation import Actuation
 from .kernel import advance, coupling_outputs, init_modes, refresh_modes, rhs
@@ -97,13 +103,13 @@ class Simulator:
         # modes (kernel.py md): mesh contact, clutch-damper stage and direction, backlash contact,
         # friction mode, synchronizer phase; element states (fs): friction capacity, dog-gap centre,
         # time in cone contact
-        self._md = tuple(np.zeros(k, dtype=np.int64) for k in (nm, ncd, ncd, nbl, nfc, nsy))
-        self._fs = (np.zeros(nfc), np.zeros(nbl), np.zeros(nsy))
-        self._scratch = (np.zeros(max(nfc, 1), dtype=np.int64), np.zeros(max(nfc, 1) ** 2), np.zeros(max(nfc, 1)))
+        self._md = Modes.zeros(nm, ncd, nbl, nfc, nsy)
+        self._fs = ElementStates.zeros(nfc, nbl, nsy)
+        self._scratch = Scratch.for_rows(nfc)
         self.actuation = Actuation(cm)
         # mode switches located so far, by kind: mesh contact, clutch-damper stage, clutch-damper
         # direction, backlash / dog contact, slip reaching zero, break-away; substeps at MAX_EVENTS
-        self.event_counts = np.zeros(7, dtype=np.int64)
+        self.event_counts = np.zeros(N_EVENT_COUNTS, dtype=np.int64)
         self._step = 0
         self._check_stability()
 
@@ -126,13 +132,13 @@ class Simulator:
     @property
     def synchronizer_phase(self) -> np.ndarray:
         """Phase per synchronizer (model order): 0 neutral, 1 cone, 2 free-fly, 3 dogs engaged."""
-        return self._md[5].copy()
+        return self._md.sy_phase.copy()
 
     @property
     def friction_mode(self) -> np.ndarray:
         """Mode per friction row (clutches and brakes, then the synchronizer cones, model order):
         0 locked, +-1 slipping in that direction."""
-        return self._md[4].copy()
+        return self._md.fc_mode.copy()
 
     def reset(self, initial: InitialState | None = None, step: int = 0) -> None:
         """Set the state (default: all zero) and the step index."""
@@ -148,20 +154,19 @@ class Simulator:
         self.actuation.reset()
         for a in self._md:
             a[:] = 0
-        self._md[4][:] = 1  # friction rows start slipping; the first step's refresh locks those at zero slip
+        self._md.fc_mode[:] = 1  # friction rows start slipping; the first step's refresh locks those at zero slip
         for a in self._fs:
             a[:] = 0.0
         n = self.cm.n_bodies
         w = self._y[n:]
         for j, (a, b) in enumerate(self.cm.fc_body):
             slip = (w[a] if a >= 0 else 0.0) - (w[b] if b >= 0 else 0.0)
-            self._md[4][j] = 0 if slip == 0.0 else (1 if slip > 0 else -1)
+            self._md.fc_mode[j] = FRICTION_LOCKED if slip == 0.0 else (1 if slip > 0 else -1)
         init_modes(self._y, self._md, self._fs, self._args)
 
     def warm_up(self) -> None:
         """Compile (or load from the numba cache) every kernel by running one step on a copy."""
-        saved = (self._y.copy(), [a.copy() for a in self._md], [a.copy() for a in self._fs], self._step,
-                 self.actuation.u.copy())  # fmt: skip
+        saved = (self._y.copy(), self._md.copy(), self._fs.copy(), self._step, self.actuation.u.copy())
         try:
             self.step(EngineInput(0.0, [1.0], [0.0], [0.0]), None)
         except ModelError:
@@ -178,18 +183,23 @@ class Simulator:
         """(dy/dt, mesh forces) at state ``y`` with the held inputs and modes derived from ``y``
         (for checks against reference integrators; does not change the simulator)."""
         y = np.ascontiguousarray(y, dtype=np.float64)
-        md = tuple(a.copy() for a in self._md)
-        fs = tuple(a.copy() for a in self._fs)
+        md = self._md.copy()
+        fs = self._fs.copy()
         init_modes(y, md, fs, self._args)
-        mean = engine.mean_torque_nm if np.isnan(self.actuation.u[2]) else float(self.actuation.u[2])
-        inp = (self._engine_index, mean, np.ascontiguousarray(engine.order), np.ascontiguousarray(engine.amplitude_nm),
-               np.ascontiguousarray(engine.phase_rad), self.actuation.u)  # fmt: skip
+        inp = self._inputs(engine, self.actuation.u)
         dy = np.empty_like(y)
         mf = np.empty(max(self.cm.n_meshes, 1))
         ft = np.zeros(max(self.cm.fc_body.shape[0], 1))
         refresh_modes(y, dy, mf, ft, md, fs, inp, self._args, self._scratch, self.exchange_step_s)
         rhs(y, dy, mf, ft, md, fs, inp, self._args, self._scratch)
         return dy, mf[: self.cm.n_meshes].copy()
+
+    def _inputs(self, engine: EngineInput, u: np.ndarray) -> StepInputs:
+        """The kernel's inputs of one step: engine harmonics, and the mean torque replaced by a
+        finite engine torque request of the command."""
+        mean = engine.mean_torque_nm if np.isnan(u[U_TORQUE_REQUEST]) else float(u[U_TORQUE_REQUEST])
+        return StepInputs(self._engine_index, float(mean), np.ascontiguousarray(engine.order),
+                          np.ascontiguousarray(engine.amplitude_nm), np.ascontiguousarray(engine.phase_rad), u)
 
     # -- stepping ------------------------------------------------------------------------------
     def step(self, engine: EngineInput, tcu: TcuInput | None = None) -> StepOutput:
@@ -208,17 +218,9 @@ class Simulator:
         u_prev = self.actuation.u
         u = self.actuation.update(tcu, self._step)
         y = self._y.copy()
-        md = tuple(a.copy() for a in self._md)
-        fs = tuple(a.copy() for a in self._fs)
-        mean = engine.mean_torque_nm if np.isnan(u[2]) else float(u[2])
-        inp = (
-            self._engine_index,
-            mean,
-            np.ascontiguousarray(engine.order),
-            np.ascontiguousarray(engine.amplitude_nm),
-            np.ascontiguousarray(engine.phase_rad),
-            u,
-        )
+        md = self._md.copy()
+        fs = self._fs.copy()
+        inp = self._inputs(engine, u)
         n_events = advance(
             y, md, fs, self.substeps_per_step, self.substep_s, self.substeps_per_step // ns, inp, self._args,
             self._scratch, disp, vel, acc, force, self.event_counts,
@@ -233,8 +235,7 @@ class Simulator:
         ncp = len(cm.coupling_names)
         torque = np.empty(ncp)
         loss = np.empty(ncp)
-        coupling_outputs(y, md, fs, inp, self._args, self._scratch, cm.coupling_kind, cm.coupling_local, cm.pl_range,
-                         torque, loss)  # fmt: skip
+        coupling_outputs(y, md, fs, inp, self._args, self._scratch, torque, loss)
         self._y[:] = y
         for a, b in zip(self._md, md):
             a[:] = b
@@ -265,20 +266,22 @@ class Simulator:
         inv = cm.inv_inertia
         rates = []
         for j, (a, b) in enumerate(cm.shaft_body):
-            k, c = cm.shaft_par[j]
+            k, c = cm.shaft_par[j, SHAFT_K], cm.shaft_par[j, SHAFT_C]
             w = inv[a] + inv[b]
             rates += [np.sqrt(k * w), c * w]
         for j, (a, b) in enumerate(cm.clutch_body):
-            k1, k2, _, _, h2, _, sv = cm.clutch_par[j]
+            p = cm.clutch_par[j]
             w = inv[a] + inv[b]
-            rates += [np.sqrt(max(k1, k2) * w), h2 * sv / np.pi * w * (0 if cm.clutch_exact[j] else 1)]
+            rates += [np.sqrt(max(p[CD_K1], p[CD_K2]) * w),
+                      p[CD_H2] * p[CD_SIGMA_V] / np.pi * w * (0 if cm.clutch_exact[j] else 1)]  # fmt: skip
         for j, (a, b, c3) in enumerate(cm.mesh_body):
-            ra, rb, km, c, _, _, rc, _ = cm.mesh_par[j]
-            kmax = km + float(np.abs(cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1], 1]).sum())
+            p = cm.mesh_par[j]
+            ra, rb, rc = p[MESH_RA], p[MESH_RB], p[MESH_RC]
+            kmax = p[MESH_K] + float(np.abs(cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1], HARM_AMPLITUDE]).sum())
             w = ra * ra * inv[a] + rb * rb * inv[b] + (rc * rc * inv[c3] if c3 >= 0 else 0.0)
-            rates += [np.sqrt(kmax * w), c * w]
+            rates += [np.sqrt(kmax * w), p[MESH_C] * w]
         for j, (a, b) in enumerate(cm.bl_body):
-            k, c, _, _, _ = cm.bl_par[j]
+            k, c = cm.bl_par[j, BL_K], cm.bl_par[j, BL_C]
             w = inv[a] + inv[b]
             rates += [np.sqrt(k * w), c * w]
         worst = max(rates, default=0.0) * self.substep_s

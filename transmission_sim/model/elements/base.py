@@ -15,8 +15,9 @@ from numba import njit
 
 from ..fields import Fields
 
-__all__ = ["GROUND", "body_or_ground", "body_ref", "xi"]
+__all__ = ["GROUND", "NL_WIDTH", "body_or_ground", "body_ref", "packed", "xi"]
 
+NL_WIDTH = 64  # columns of CompiledModel.nl_par: the longest kernel_row() an nl element may have
 GROUND = "ground"  # reserved body name: the housing (angle and speed 0); never declared under bodies:
 
 
@@ -40,3 +41,12 @@ def body_or_ground(f: Fields, key: str, bodies: Sequence[str], default: str | No
 def xi(x: float, sigma: float) -> float:
     """Smoothed sign function xi(x, sigma) = 2/pi * atan(sigma*x)."""
     return 0.6366197723675814 * math.atan(sigma * x)  # 004 eq. 11b
+
+
+def packed(width: int, columns: dict[int, float]) -> tuple[float, ...]:
+    """One packed kernel row of ``width`` float64 columns, filled by column constant (the element
+    module's ``*_`` names): ``packed(SHAFT_WIDTH, {SHAFT_K: k, SHAFT_C: c})``. Every column must
+    be given exactly once, so a layout and its pack() cannot drift apart silently."""
+    if sorted(columns) != list(range(width)):
+        raise ValueError(f"packed row: columns {sorted(columns)} do not cover 0..{width - 1} once each")
+    return tuple(float(columns[i]) for i in range(width))

@@ -44,9 +44,20 @@ from typing import ClassVar, Literal
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, xi
+from .base import body_ref, packed, xi
 
-__all__ = ["ClutchDamper", "clutch_torque_exact", "clutch_torque_smoothed", "clutch_stage_region"]
+__all__ = ["CD_WIDTH", "ClutchDamper", "clutch_damper_law", "clutch_stage_region", "clutch_torque_exact",
+           "clutch_torque_smoothed"]  # fmt: skip
+
+# packed row (CompiledModel.clutch_par columns)
+CD_K1 = 0        # stage-1 stiffness k_c1 (N m/rad)
+CD_K2 = 1        # stage-2 stiffness k_c2 (N m/rad)
+CD_PHI = 2       # transition angle phi (rad)
+CD_H1 = 3        # stage-1 hysteresis H1 (N m)
+CD_H2 = 4        # stage-2 hysteresis H2 (N m)
+CD_SIGMA = 5     # smoothing of the angle (1/rad)
+CD_SIGMA_V = 6   # smoothing of the speed (s/rad)
+CD_WIDTH = 7
 
 
 @dataclass(frozen=True)
@@ -84,6 +95,14 @@ class ClutchDamper:
         )
         f.done()
         return el
+
+    def pack(self) -> tuple[float, ...]:
+        """The kernel row of this damper (``CD_*`` columns)."""
+        return packed(CD_WIDTH, {
+            CD_K1: self.stage1_stiffness_nm_rad, CD_K2: self.stage2_stiffness_nm_rad, CD_PHI: self.transition_angle_rad,
+            CD_H1: self.hysteresis1_nm, CD_H2: self.hysteresis2_nm, CD_SIGMA: self.sigma,
+            CD_SIGMA_V: self.sigma_velocity_s_rad,
+        })  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -133,3 +152,19 @@ def clutch_torque_smoothed(
     tc2 = 0.5 * x_v * h2 + 0.25 * (h2 - h1) * (x_p * (1.0 - x_v) + x_m * (1.0 + x_v))  # 004 eq. 12, hysteresis
     t_f = x_v * (0.5 * h2 + 0.25 * (h2 - h1) * (x_m - x_p))  # tc2 - tc2(ddelta = 0): friction part
     return tc1 + tc2, t_f  # 004 eq. 9
+
+
+@njit(cache=True, inline="always")
+def clutch_damper_law(d, dv, p, exact, stage, direction):
+    """(T, loss_w): transmitted torque (N m) at twist ``d`` (rad) and rate ``dv`` (rad/s), and the
+    friction loss ``T_f * dv`` (W); ``p`` = packed row; ``exact``: the exact form in ``stage`` and
+    ``direction`` (frozen modes), else the smoothed form."""
+    if exact:
+        t, t_f = clutch_torque_exact(
+            d, p[CD_K1], p[CD_K2], p[CD_PHI], p[CD_H1], p[CD_H2], stage, direction
+        )  # 004 eq. 10-11
+    else:
+        t, t_f = clutch_torque_smoothed(
+            d, dv, p[CD_K1], p[CD_K2], p[CD_PHI], p[CD_H1], p[CD_H2], p[CD_SIGMA], p[CD_SIGMA_V]
+        )  # 004 eq. 12
+    return t, t_f * dv

@@ -14,10 +14,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
+from numba import njit
+
 from ..fields import Fields
 from .base import body_ref
 
-__all__ = ["Drag"]
+__all__ = ["Drag", "viscous_law"]
 
 
 @dataclass(frozen=True)
@@ -39,3 +41,11 @@ class Drag:
         )
         f.done()
         return el
+
+
+@njit(cache=True, inline="always")
+def viscous_law(w, c):
+    """(T, loss_w): viscous torque ``c w`` (N m) at (relative) speed ``w`` (rad/s) and its loss (W);
+    drag to ground (004 eq. 22) and relative drag (004 eq. 23)."""
+    t = c * w
+    return t, t * w

@@ -40,11 +40,10 @@ import numpy as np
 from numba import njit
 
 from ..fields import Fields
-from .base import body_or_ground, body_ref
+from .base import NL_WIDTH, body_or_ground, body_ref
 
-__all__ = ["EngineMap", "NL_WIDTH", "engine_map_torque"]
+__all__ = ["EngineMap", "engine_map_torque"]
 
-NL_WIDTH = 64
 """Floats in one nl kernel row (docs/shifting_elements.md)."""
 
 _RPM = math.pi / 30.0  # rad/s per rpm

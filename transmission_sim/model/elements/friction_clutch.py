@@ -32,9 +32,23 @@ from dataclasses import dataclass
 from typing import ClassVar, Literal
 
 from ..fields import Fields
-from .base import body_or_ground, body_ref
+from .base import body_or_ground, body_ref, packed
 
-__all__ = ["FrictionClutch"]
+__all__ = ["FC_WIDTH", "FrictionClutch", "pack_friction"]
+
+# packed row (CompiledModel.fc_par columns); a synchronizer's cone row is all zeros (its capacity
+# follows the synchronizer phase)
+FC_KISS = 0            # kiss-point offset added to the commanded capacity (N m)
+FC_PER_PA = 1          # brake: torque per pressure (N m/Pa)
+FC_INITIAL = 2         # initial capacity (N m)
+FC_WIDTH = 3
+
+
+def pack_friction(kiss_point_offset_nm: float, torque_per_pressure_nm_pa: float,
+                  initial_capacity_nm: float) -> tuple[float, ...]:
+    """The kernel row of one friction row (``FC_*`` columns)."""
+    return packed(FC_WIDTH, {FC_KISS: kiss_point_offset_nm, FC_PER_PA: torque_per_pressure_nm_pa,
+                             FC_INITIAL: initial_capacity_nm})
 
 
 @dataclass(frozen=True)

@@ -44,9 +44,16 @@ import numpy as np
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, xi
+from .base import body_ref, packed, xi
 
 __all__ = [
+    "HARM_AMPLITUDE",
+    "HARM_ORDER",
+    "HARM_PHASE",
+    "MESH_WIDTH",
+    "damping_weight",
+    "mesh_law",
+    "pack_mesh",
     "GearMesh",
     "StiffnessHarmonic",
     "backlash_exact",
@@ -54,6 +61,31 @@ __all__ = [
     "backlash_smoothed",
     "mesh_stiffness",
 ]
+
+# packed row of a mesh (CompiledModel.mesh_par columns); planetary meshes use the same row
+MESH_RA = 0            # coefficient of theta_a in delta: base radius r_a (m)
+MESH_RB = 1            # minus the coefficient of theta_b: base radius r_b (m)
+MESH_K = 2             # mean mesh stiffness k_m (N/m)
+MESH_C = 3             # mesh damping c (N s/m)
+MESH_XB = 4            # half backlash x_b (m)
+MESH_SIGMA = 5         # smoothing sigma_1 (1/m)
+MESH_RC = 6            # coefficient of the third body (planetary carrier) in delta (m), 0 for none
+MESH_DAMP_ALWAYS = 7   # 1.0: damping also in the gap (damping: always), 0.0: in contact only
+MESH_WIDTH = 8
+MESH_BODY_C = 2        # mesh_body column of the third body (-1 for none)
+# rows of CompiledModel.mesh_harm (mesh j owns mesh_harm_start[j]:mesh_harm_start[j + 1])
+HARM_ORDER = 0         # order * teeth_a (per rad of the driver)
+HARM_AMPLITUDE = 1     # stiffness amplitude (N/m)
+HARM_PHASE = 2         # phase (rad)
+
+
+def pack_mesh(r_a_m: float, r_b_m: float, stiffness_n_m: float, damping_ns_m: float, half_backlash_m: float,
+              sigma_1_m: float, r_c_m: float = 0.0, damping_always: bool = False) -> tuple[float, ...]:
+    """The kernel row of one mesh (``MESH_*`` columns): delta = r_a theta_a - r_b theta_b + r_c theta_c."""
+    return packed(MESH_WIDTH, {
+        MESH_RA: r_a_m, MESH_RB: r_b_m, MESH_K: stiffness_n_m, MESH_C: damping_ns_m, MESH_XB: half_backlash_m,
+        MESH_SIGMA: sigma_1_m, MESH_RC: r_c_m, MESH_DAMP_ALWAYS: 1.0 if damping_always else 0.0,
+    })  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -231,5 +263,26 @@ def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: in
     """k (N/m) at driver angle ``theta_a``; harm rows = (order*teeth_a, amplitude, phase), 003 eq. 4."""
     k = k_m
     for j in range(i0, i1):
-        k += harm[j, 1] * math.cos(harm[j, 0] * theta_a - harm[j, 2])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
+        k += harm[j, HARM_AMPLITUDE] * math.cos(harm[j, HARM_ORDER] * theta_a - harm[j, HARM_PHASE])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
     return k
+
+
+@njit(cache=True, inline="always")
+def damping_weight(hc, always):
+    """Weight of the viscous term: the contact weight ``hc`` of the backlash function, or 1 in the
+    gap too with ``damping: always`` (``always`` = 1.0; 003 eq. 1-3 write c outside f_b)."""
+    return hc + always * (1.0 - hc)
+
+
+@njit(cache=True, inline="always")
+def mesh_law(d, dd, k, p, exact, mode):
+    """(F, loss_w): mesh force (N, along the line of action) at delta ``d`` (m), rate ``dd`` (m/s)
+    and stiffness ``k`` (N/m), and the damping loss (W); ``p`` = packed row; ``exact``: 004 eq. 13
+    in contact ``mode``, else eq. 14. Oil film not included (oil_film.py)."""
+    if exact:
+        f, hc = backlash_exact(d, p[MESH_XB], mode)  # 004 eq. 13
+    else:
+        f, hc = backlash_smoothed(d, p[MESH_XB], p[MESH_SIGMA])  # 004 eq. 14
+    w = damping_weight(hc, p[MESH_DAMP_ALWAYS])  # 003 eq. 1-3 with damping: always
+    cdd = p[MESH_C] * dd
+    return k * f + cdd * w, cdd * dd * w  # F = k f + c ddelta (in contact)

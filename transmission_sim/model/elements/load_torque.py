@@ -13,10 +13,22 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..fields import Fields
-from .base import body_ref
+from numba import njit
 
-__all__ = ["LoadTorque"]
+from ..fields import Fields
+from .base import body_ref, packed
+
+__all__ = ["LOAD_WIDTH", "LoadTorque", "load_law", "pack_load"]
+
+# packed row (CompiledModel.load_par columns), shared with viscous_load
+LOAD_TORQUE = 0        # constant torque T_L (N m)
+LOAD_C = 1             # viscous coefficient c (N m s/rad)
+LOAD_WIDTH = 2
+
+
+def pack_load(torque_nm: float, coefficient_nms_rad: float) -> tuple[float, ...]:
+    """The kernel row of one load (``LOAD_*`` columns)."""
+    return packed(LOAD_WIDTH, {LOAD_TORQUE: torque_nm, LOAD_C: coefficient_nms_rad})
 
 
 @dataclass(frozen=True)
@@ -34,3 +46,14 @@ class LoadTorque:
         el = cls(name=f.string("name"), body=body_ref(f, "body", bodies), torque_nm=f.number("torque_nm"))
         f.done()
         return el
+
+    def pack(self) -> tuple[float, ...]:
+        return pack_load(self.torque_nm, 0.0)
+
+
+@njit(cache=True, inline="always")
+def load_law(w, p):
+    """(T, loss_w): torque taken from the body (N m) at its speed ``w`` (rad/s), ``T = T_L + c w``,
+    and the power it takes (W)."""
+    t = p[LOAD_TORQUE] + p[LOAD_C] * w
+    return t, t * w

@@ -46,8 +46,16 @@ from dataclasses import dataclass
 from numba import njit
 
 from ..fields import Fields
+from .base import packed
 
-__all__ = ["OilFilm", "oil_film_force", "oil_film_force_loss"]
+__all__ = ["OIL_WIDTH", "OilFilm", "oil_film_force_loss", "pack_oil"]
+
+# packed row (CompiledModel.mesh_oil columns, one row per mesh)
+OIL_ON = 0             # 1.0: this mesh has a film, 0.0: none (the other columns are 0)
+OIL_A = 1              # entrainment coefficient A (N m)
+OIL_B = 2              # squeeze coefficient B (N s/m^0.5)
+OIL_HMIN = 3           # minimum film thickness h_min (m)
+OIL_WIDTH = 4
 
 
 @dataclass(frozen=True)
@@ -81,6 +89,14 @@ class OilFilm:
         return (a, b, self.min_film_m)
 
 
+def pack_oil(film: OilFilm | None) -> tuple[float, ...]:
+    """The kernel row of one mesh's film (``OIL_*`` columns); zeros for a mesh without one."""
+    if film is None:
+        return packed(OIL_WIDTH, {OIL_ON: 0.0, OIL_A: 0.0, OIL_B: 0.0, OIL_HMIN: 0.0})
+    a, b, hmin = film.kernel_row()
+    return packed(OIL_WIDTH, {OIL_ON: 1.0, OIL_A: a, OIL_B: b, OIL_HMIN: hmin})
+
+
 @njit(cache=True, inline="always")
 def oil_film_force_loss(d, dd, xb, a, b, hmin):
     """(F, loss_w): film force (N, gear_mesh sign) at delta ``d`` (m), rate ``dd`` (m/s), and the
@@ -105,9 +121,3 @@ def oil_film_force_loss(d, dd, xb, a, b, hmin):
             force += sq
             loss += sq * dd
     return force, loss
-
-
-@njit(cache=True, inline="always")
-def oil_film_force(d, dd, xb, a, b, hmin):
-    """Film force F (N, along the line of action, gear_mesh sign convention), 002 eq. 7-9."""
-    return oil_film_force_loss(d, dd, xb, a, b, hmin)[0]

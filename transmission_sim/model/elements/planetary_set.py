@@ -30,7 +30,12 @@ from typing import ClassVar
 from ..fields import Fields
 from .base import body_ref
 
-__all__ = ["PlanetarySet"]
+__all__ = ["PL_COUNT", "PL_FIRST", "PlanetarySet"]
+
+# CompiledModel.pl_range columns: the set's meshes are mesh rows first .. first + count - 1
+# (sun-planet, planet-ring per planet: the sun meshes are the even offsets)
+PL_FIRST = 0
+PL_COUNT = 1
 
 
 @dataclass(frozen=True)

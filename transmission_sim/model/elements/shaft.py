@@ -17,9 +17,14 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref
+from .base import body_ref, packed
 
-__all__ = ["Shaft", "shaft_torque"]
+__all__ = ["SHAFT_C", "SHAFT_K", "SHAFT_WIDTH", "Shaft", "shaft_law"]
+
+# packed row (CompiledModel.shaft_par columns)
+SHAFT_K = 0  # stiffness (N m/rad)
+SHAFT_C = 1  # damping (N m s/rad)
+SHAFT_WIDTH = 2
 
 
 @dataclass(frozen=True)
@@ -46,8 +51,14 @@ class Shaft:
         f.done()
         return el
 
+    def pack(self) -> tuple[float, ...]:
+        """The kernel row of this shaft (``SHAFT_*`` columns)."""
+        return packed(SHAFT_WIDTH, {SHAFT_K: self.stiffness_nm_rad, SHAFT_C: self.damping_nms_rad})
+
 
 @njit(cache=True, inline="always")
-def shaft_torque(d_rad: float, dv_rad_s: float, k: float, c: float) -> float:
-    """Transmitted torque T (N m) at twist ``d_rad`` and twist rate ``dv_rad_s``."""
-    return k * d_rad + c * dv_rad_s  # 004 eq. 16 (k_S term) + viscous
+def shaft_law(d_rad, dv_rad_s, p):
+    """(T, loss_w): transmitted torque (N m) at twist ``d_rad`` and twist rate ``dv_rad_s``, and
+    the viscous loss (W); ``p`` = the shaft's packed row."""
+    cdv = p[SHAFT_C] * dv_rad_s
+    return p[SHAFT_K] * d_rad + cdv, cdv * dv_rad_s  # 004 eq. 16 (k_S term) + viscous

@@ -38,9 +38,26 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..fields import Fields
-from .base import body_ref
+from .base import body_ref, packed
 
-__all__ = ["Synchronizer"]
+__all__ = ["SY_INT_WIDTH", "SY_WIDTH", "Synchronizer"]
+
+# integer row (CompiledModel.sy_int columns)
+SY_GEAR = 0            # body index of the gear
+SY_SHAFT = 1           # body index of the shaft
+SY_U = 2               # index of the sleeve position in the actuator vector u
+SY_SIDE = 3            # +1 / -1: which way of the sleeve engages this gear
+SY_FRICTION_ROW = 4    # row of the cone in the friction arrays
+SY_BACKLASH_ROW = 5    # row of the dog teeth in the backlash arrays
+SY_INT_WIDTH = 6
+# float row (CompiledModel.sy_par columns)
+SY_CONE_M = 0          # sleeve position of cone contact (m)
+SY_DOG_M = 1           # sleeve position of dog engagement (m)
+SY_TRAVEL_M = 2        # fork travel (m)
+SY_CONE_TORQUE = 3     # cone capacity mu F R / sin(alpha) (N m)
+SY_DOG_PITCH = 4       # dog pitch (rad)
+SY_RISE_S = 5          # cone force rise time (s)
+SY_WIDTH = 6
 
 
 @dataclass(frozen=True)
@@ -76,6 +93,13 @@ class Synchronizer:
     @property
     def dog_pitch_rad(self) -> float:
         return 2.0 * math.pi / self.dog_teeth
+
+    def pack(self) -> tuple[float, ...]:
+        """The float kernel row (``SY_*`` columns); the integer row is wired by compile.py."""
+        return packed(SY_WIDTH, {
+            SY_CONE_M: self.cone_position_m, SY_DOG_M: self.dog_position_m, SY_TRAVEL_M: self.travel_m,
+            SY_CONE_TORQUE: self.cone_torque_nm, SY_DOG_PITCH: self.dog_pitch_rad, SY_RISE_S: self.cone_force_rise_s,
+        })  # fmt: skip
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> Synchronizer:

@@ -26,10 +26,30 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Literal
 
-from ..fields import Fields
-from .base import body_ref
+from numba import njit
 
-__all__ = ["TorsionalBacklash"]
+from ..fields import Fields
+from .base import body_ref, packed
+from .gear_mesh import backlash_exact, backlash_smoothed, damping_weight
+
+__all__ = ["BL_C", "BL_K", "BL_WIDTH", "BL_XB", "TorsionalBacklash", "backlash_law", "pack_backlash"]
+
+# packed row (CompiledModel.bl_par columns), also the dog teeth of a synchronizer
+BL_K = 0               # contact stiffness (N m/rad)
+BL_C = 1               # damping (N m s/rad)
+BL_XB = 2              # half clearance (rad)
+BL_SIGMA = 3           # smoothing (1/rad)
+BL_DAMP_ALWAYS = 4     # 1.0: damping also in the gap, 0.0: in contact only
+BL_WIDTH = 5
+
+
+def pack_backlash(stiffness_nm_rad: float, damping_nms_rad: float, half_clearance_rad: float, sigma_rad: float,
+                  damping_always: bool = False) -> tuple[float, ...]:
+    """The kernel row of one backlash row (``BL_*`` columns)."""
+    return packed(BL_WIDTH, {
+        BL_K: stiffness_nm_rad, BL_C: damping_nms_rad, BL_XB: half_clearance_rad, BL_SIGMA: sigma_rad,
+        BL_DAMP_ALWAYS: 1.0 if damping_always else 0.0,
+    })  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -65,3 +85,20 @@ class TorsionalBacklash:
             raise f.error("body_b", f"needs two different bodies, got {el.body_b!r} twice")
         f.done()
         return el
+
+    def pack(self) -> tuple[float, ...]:
+        return pack_backlash(self.stiffness_nm_rad, self.damping_nms_rad, self.half_clearance_rad, self.sigma_rad,
+                             self.damping == "always")
+
+
+@njit(cache=True, inline="always")
+def backlash_law(d, dd, p, exact, mode):
+    """(T, loss_w): clearance torque (N m) at relative angle ``d`` from the gap centre (rad) and
+    rate ``dd`` (rad/s), and the damping loss (W); ``p`` = packed row; ``exact``: in contact ``mode``."""
+    if exact:
+        f, hc = backlash_exact(d, p[BL_XB], mode)  # 003 eq. 6 in rotation
+    else:
+        f, hc = backlash_smoothed(d, p[BL_XB], p[BL_SIGMA])  # 004 eq. 14 in rotation
+    w = damping_weight(hc, p[BL_DAMP_ALWAYS])
+    cdd = p[BL_C] * dd
+    return p[BL_K] * f + cdd * w, cdd * dd * w  # 003 eq. 1-3, clearance torque

@@ -14,6 +14,7 @@ from typing import ClassVar
 
 from ..fields import Fields
 from .base import body_ref
+from .load_torque import pack_load
 
 __all__ = ["ViscousLoad"]
 
@@ -37,3 +38,6 @@ class ViscousLoad:
         )
         f.done()
         return el
+
+    def pack(self) -> tuple[float, ...]:
+        return pack_load(0.0, self.coefficient_nms_rad)
