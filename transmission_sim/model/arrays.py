@@ -6,6 +6,7 @@ compiles to the same load as ``m[7]`` did. The column layout of each ``*_par`` a
 its element module (``elements/*.py``: the ``*_`` column constants and ``pack()``).
 
 - :class:`ModelArrays` ``m``: the compiled model (read-only), from :meth:`CompiledModel.kernel_args`;
+- :class:`CouplingMap` ``cmap``: coupling -> family rows, for the outputs only;
 - :class:`Modes` ``md``: the exact-form modes, frozen during an RK4 step (int64);
 - :class:`ElementStates` ``fs``: element states held between steps (float64);
 - :class:`StepInputs` ``inp``: the step's held inputs;
@@ -18,7 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["ElementStates", "ModelArrays", "Modes", "Scratch", "StepInputs"]
+__all__ = ["CouplingMap", "ElementStates", "ModelArrays", "Modes", "Scratch", "StepInputs"]
 
 
 class ModelArrays(NamedTuple):
@@ -36,7 +37,6 @@ class ModelArrays(NamedTuple):
     mesh_exact: np.ndarray       # (n_mesh,) 1 = exact contact
     mesh_harm: np.ndarray        # (n_harm, 3) HARM_* columns
     mesh_harm_start: np.ndarray  # (n_mesh + 1,) mesh j owns harmonics [start[j], start[j + 1])
-    mesh_oil: np.ndarray         # (n_mesh, OIL_WIDTH)  elements/oil_film.py
     drag_body: np.ndarray        # (n_drag,)
     drag_par: np.ndarray         # (n_drag,) c (N m s/rad)
     reldrag_body: np.ndarray     # (n_reldrag, 2)
@@ -56,9 +56,18 @@ class ModelArrays(NamedTuple):
     fc_sync: np.ndarray          # (n_fc,) synchronizer of a cone row, -1 otherwise
     sy_int: np.ndarray           # (n_sync, SY_INT_WIDTH)  elements/synchronizer.py
     sy_par: np.ndarray           # (n_sync, SY_WIDTH)
-    pl_range: np.ndarray         # (n_planetary, 2) PL_FIRST, PL_COUNT  elements/planetary_set.py
-    coupling_kind: np.ndarray    # (n_couplings,) KIND_* (codes.py), model order
+    mesh_oil: np.ndarray         # (n_mesh, OIL_WIDTH)  elements/oil_film.py
+
+
+class CouplingMap(NamedTuple):
+    """Where each coupling's rows are (model order), for :func:`kernel.coupling_outputs` only.
+
+    Kept out of :class:`ModelArrays`: every array more in the record that the hot functions pass
+    each other costs speed (3 more arrays: ``dct_upshift_1_to_4`` kernel -40 %, measured)."""
+
+    coupling_kind: np.ndarray    # (n_couplings,) KIND_* (codes.py)
     coupling_local: np.ndarray   # (n_couplings,) row in that kind's arrays
+    pl_range: np.ndarray         # (n_planetary, 2) PL_FIRST, PL_COUNT  elements/planetary_set.py
 
 
 class Modes(NamedTuple):

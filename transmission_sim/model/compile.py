@@ -41,7 +41,7 @@ from typing import Literal
 
 import numpy as np
 
-from .arrays import ModelArrays
+from .arrays import CouplingMap, ModelArrays
 from . import codes
 from .elements.base import NL_WIDTH
 from .elements import (
@@ -189,6 +189,10 @@ class CompiledModel:
     def kernel_args(self) -> ModelArrays:
         """The arrays the kernel functions take, as one named record (``arrays.ModelArrays``)."""
         return ModelArrays(**{name: getattr(self, name) for name in ModelArrays._fields})
+
+    def coupling_map(self) -> CouplingMap:
+        """Coupling -> family rows, the extra argument of ``kernel.coupling_outputs``."""
+        return CouplingMap(**{name: getattr(self, name) for name in CouplingMap._fields})
 
 
 def compile_model(

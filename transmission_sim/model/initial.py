@@ -48,9 +48,9 @@ from .elements import (
     TorsionalBacklash,
     ViscousLoad,
 )
-from .elements.clutch_damper import CD_PHI, clutch_damper_law, clutch_stage_region
-from .elements.gear_mesh import MESH_K, MESH_XB, backlash_region, mesh_law
-from .elements.torsional_backlash import BL_K, BL_XB, backlash_law
+from .elements.clutch_damper import CD_H1, CD_H2, CD_K1, CD_K2, CD_PHI, CD_SIGMA, CD_SIGMA_V, clutch_damper_law, clutch_stage_region
+from .elements.gear_mesh import MESH_C, MESH_DAMP_ALWAYS, MESH_K, MESH_SIGMA, MESH_XB, backlash_region, mesh_law
+from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB, backlash_law
 from .errors import ModelError
 from .kinematics import constrained_speeds
 from .signals import InitialState
@@ -97,7 +97,7 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
     jc = cm.coupling_names.index(c.name)
     if isinstance(c, TorsionalBacklash):
         j = int(cm.coupling_local[jc])
-        p_bl = cm.bl_par[j]
+        p_bl = [float(x) for x in cm.bl_par[j]]
         xb = float(p_bl[BL_XB])
         if transmitted == 0.0:
             return 0.0
@@ -106,7 +106,8 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
         bl_exact = int(cm.bl_exact[j])
 
         def torque_bl(d: float) -> float:
-            return backlash_law(d, 0.0, p_bl, bl_exact, backlash_region(d, xb))[0]  # 003 eq. 6 / 004 eq. 14
+            return backlash_law(d, 0.0, p_bl[BL_K], p_bl[BL_C], xb, p_bl[BL_SIGMA], p_bl[BL_DAMP_ALWAYS], bl_exact,
+                                backlash_region(d, xb))[0]  # 003 eq. 6 / 004 eq. 14 # fmt: skip
 
         return _invert(torque_bl, transmitted, max(xb, 1e-6) * 2)
     if isinstance(c, Shaft):
@@ -119,17 +120,18 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
     if isinstance(c, ClutchDamper):
         j = int(cm.coupling_local[jc])
         cd_exact = int(cm.clutch_exact[j])
-        p_cd = cm.clutch_par[j]
+        p_cd = [float(x) for x in cm.clutch_par[j]]
         phi = float(p_cd[CD_PHI])
 
         def torque(d: float) -> float:
-            return clutch_damper_law(d, 0.0, p_cd, cd_exact, clutch_stage_region(d, phi), 0)[0]  # 004 eq. 10-12
+            return clutch_damper_law(d, 0.0, p_cd[CD_K1], p_cd[CD_K2], phi, p_cd[CD_H1], p_cd[CD_H2], p_cd[CD_SIGMA],
+                                     p_cd[CD_SIGMA_V], cd_exact, clutch_stage_region(d, phi), 0)[0]  # 004 eq. 10-12 # fmt: skip
 
         return _invert(torque, transmitted, max(phi, 1e-3))
     assert isinstance(c, GearMesh)
     j = int(cm.coupling_local[jc])
     me_exact = int(cm.mesh_exact[j])
-    p_me = cm.mesh_par[j]
+    p_me = [float(x) for x in cm.mesh_par[j]]
     km, xb = float(p_me[MESH_K]), float(p_me[MESH_XB])
     if transmitted == 0.0:
         return 0.0
@@ -137,7 +139,8 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
         raise ModelError(cm.model.source_path, f"couplings[{jc}]", "zero-stiffness mesh cannot carry the mean torque")
 
     def force(d: float) -> float:
-        return mesh_law(d, 0.0, km, p_me, me_exact, backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness
+        return mesh_law(d, 0.0, km, p_me[MESH_C], xb, p_me[MESH_SIGMA], p_me[MESH_DAMP_ALWAYS], me_exact,
+                        backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness # fmt: skip
 
     return _invert(force, transmitted, max(xb, 1e-6) * 2)
 

@@ -84,12 +84,25 @@ from .codes import (
     SYNC_NEUTRAL,
     U_BRAKE,
 )
-from .elements.clutch_damper import CD_PHI, clutch_damper_law, clutch_stage_region
+from .elements.clutch_damper import (
+    CD_H1,
+    CD_H2,
+    CD_K1,
+    CD_K2,
+    CD_PHI,
+    CD_SIGMA,
+    CD_SIGMA_V,
+    clutch_damper_law,
+    clutch_stage_region,
+)
 from .elements.drag import viscous_law
 from .elements.friction_clutch import FC_KISS, FC_PER_PA
 from .elements.gear_mesh import (
     MESH_BODY_C,
+    MESH_C,
+    MESH_DAMP_ALWAYS,
     MESH_K,
+    MESH_SIGMA,
     MESH_RA,
     MESH_RB,
     MESH_RC,
@@ -98,11 +111,11 @@ from .elements.gear_mesh import (
     mesh_law,
     mesh_stiffness,
 )
-from .elements.load_torque import load_law
+from .elements.load_torque import LOAD_C, LOAD_TORQUE, load_law
 from .elements.nl_dispatch import nl_torque
 from .elements.oil_film import OIL_A, OIL_B, OIL_HMIN, OIL_ON, oil_film_force_loss
 from .elements.planetary_set import PL_COUNT, PL_FIRST
-from .elements.shaft import shaft_law
+from .elements.shaft import SHAFT_C, SHAFT_K, shaft_law
 from .elements.synchronizer import (
     SY_BACKLASH_ROW,
     SY_CONE_M,
@@ -116,7 +129,7 @@ from .elements.synchronizer import (
     SY_SIDE,
     SY_U,
 )
-from .elements.torsional_backlash import BL_XB, backlash_law
+from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB, backlash_law
 
 __all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "refresh_modes", "rhs"]
 
@@ -144,54 +157,83 @@ def _sign(x):
 
 
 @njit(cache=True, inline="always")
-def _mesh_delta(y, n, m, j, full):
-    """(delta (m), d delta/dt (m/s)) of mesh j: ``r_a theta_a - r_b theta_b`` (004 delta_3..5, own
-    positive directions), with ``full`` also ``+ r_c theta_c`` (planetary carrier; + 0 for none)."""
-    p = m.mesh_par[j]
-    a = m.mesh_body[j, BODY_A]
-    b = m.mesh_body[j, BODY_B]
-    d = p[MESH_RA] * y[a] - p[MESH_RB] * y[b]
-    dd = p[MESH_RA] * y[n + a] - p[MESH_RB] * y[n + b]
-    if full:
-        c3 = m.mesh_body[j, MESH_BODY_C]
-        d += p[MESH_RC] * _ang(y, c3)
-        dd += p[MESH_RC] * _spd(y, n, c3)
-    return d, dd
+def _shaft(shaft_par, j, d, dv):
+    """shaft_law of row j (columns by name)."""
+    return shaft_law(d, dv, shaft_par[j, SHAFT_K], shaft_par[j, SHAFT_C])
 
 
 @njit(cache=True, inline="always")
-def _mesh_force(y, n, m, md, j, full):
+def _clutch(clutch_par, j, d, dv, exact, stage, direction):
+    """clutch_damper_law of row j (columns by name)."""
+    return clutch_damper_law(d, dv, clutch_par[j, CD_K1], clutch_par[j, CD_K2], clutch_par[j, CD_PHI],
+                             clutch_par[j, CD_H1], clutch_par[j, CD_H2], clutch_par[j, CD_SIGMA],
+                             clutch_par[j, CD_SIGMA_V], exact, stage, direction)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _backlash(bl_par, j, d, dd, exact, mode):
+    """backlash_law of row j (columns by name)."""
+    return backlash_law(d, dd, bl_par[j, BL_K], bl_par[j, BL_C], bl_par[j, BL_XB], bl_par[j, BL_SIGMA],
+                        bl_par[j, BL_DAMP_ALWAYS], exact, mode)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _load(load_par, j, w):
+    """load_law of row j (columns by name)."""
+    return load_law(w, load_par[j, LOAD_TORQUE], load_par[j, LOAD_C])
+
+
+@njit(cache=True, inline="always")
+def _mesh_lin(y, off, mesh_body, mesh_par, j, full):
+    """``r_a x_a - r_b x_b`` of mesh j on ``x = y[off:]`` (off 0: delta (m) from the angles; off n:
+    its rate from the speeds, or from the accelerations when ``y`` is a derivative), 004 delta_3..5
+    in their own positive directions; with ``full`` also ``+ r_c x_c`` (planetary carrier, + 0 for none)."""
+    v = mesh_par[j, MESH_RA] * y[off + mesh_body[j, BODY_A]] - mesh_par[j, MESH_RB] * y[off + mesh_body[j, BODY_B]]
+    if full:
+        c3 = mesh_body[j, MESH_BODY_C]
+        v += mesh_par[j, MESH_RC] * (y[off + c3] if c3 >= 0 else 0.0)
+    return v
+
+
+@njit(cache=True, inline="always")
+def _mesh_delta(y, n, mesh_body, mesh_par, j, full):
+    """(delta (m), d delta/dt (m/s)) of mesh j at state ``y`` (``_mesh_lin``)."""
+    return _mesh_lin(y, 0, mesh_body, mesh_par, j, full), _mesh_lin(y, n, mesh_body, mesh_par, j, full)
+
+
+@njit(cache=True, inline="always")
+def _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil, mesh_mode, j, full):
     """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), backlash and
     damping (``gear_mesh.mesh_law``), with ``full`` the oil film (002 eq. 7-9)."""
-    d, dd = _mesh_delta(y, n, m, j, full)
-    p = m.mesh_par[j]
-    i0 = m.mesh_harm_start[j]
-    i1 = m.mesh_harm_start[j + 1]
-    k = p[MESH_K]
+    d, dd = _mesh_delta(y, n, mesh_body, mesh_par, j, full)
+    i0 = mesh_harm_start[j]
+    i1 = mesh_harm_start[j + 1]
+    k = mesh_par[j, MESH_K]
     if i1 > i0:
-        k = mesh_stiffness(y[m.mesh_body[j, BODY_A]], k, m.mesh_harm, i0, i1)  # 003 eq. 4
-    force, loss = mesh_law(d, dd, k, p, m.mesh_exact[j], md.mesh_mode[j])  # 004 eq. 13 / 14
-    if full and m.mesh_oil[j, OIL_ON] > 0.0:
-        f_oil, l_oil = oil_film_force_loss(d, dd, p[MESH_XB], m.mesh_oil[j, OIL_A], m.mesh_oil[j, OIL_B],
-                                           m.mesh_oil[j, OIL_HMIN])  # 002 eq. 7-9 # fmt: skip
+        k = mesh_stiffness(y[mesh_body[j, BODY_A]], k, mesh_harm, i0, i1)  # 003 eq. 4
+    force, loss = mesh_law(d, dd, k, mesh_par[j, MESH_C], mesh_par[j, MESH_XB], mesh_par[j, MESH_SIGMA],
+                           mesh_par[j, MESH_DAMP_ALWAYS], mesh_exact[j], mesh_mode[j])  # 004 eq. 13 / 14 # fmt: skip
+    if full and mesh_oil[j, OIL_ON] > 0.0:
+        f_oil, l_oil = oil_film_force_loss(d, dd, mesh_par[j, MESH_XB], mesh_oil[j, OIL_A], mesh_oil[j, OIL_B],
+                                           mesh_oil[j, OIL_HMIN])  # 002 eq. 7-9 # fmt: skip
         force += f_oil
         loss += l_oil
     return force, loss
 
 
 @njit(cache=True, inline="always")
-def _backlash_rel(y, n, m, fs, j):
+def _backlash_rel(y, n, bl_body, bl_ref, j):
     """(angle from the gap centre (rad), rate (rad/s)) of backlash row j."""
-    a = m.bl_body[j, BODY_A]
-    b = m.bl_body[j, BODY_B]
-    return y[a] - y[b] - fs.bl_ref[j], y[n + a] - y[n + b]
+    a = bl_body[j, BODY_A]
+    b = bl_body[j, BODY_B]
+    return y[a] - y[b] - bl_ref[j], y[n + a] - y[n + b]
 
 
 @njit(cache=True, inline="always")
-def _backlash_active(m, md, j):
+def _backlash_active(bl_sync, sy_phase, j):
     """A torsional backlash always; a synchronizer's dog row only with the dogs engaged."""
-    s = m.bl_sync[j]
-    return s < 0 or md.sy_phase[s] == SYNC_ENGAGED
+    s = bl_sync[j]
+    return s < 0 or sy_phase[s] == SYNC_ENGAGED
 
 
 @njit(cache=True, _nrt=False)
@@ -229,21 +271,24 @@ def _rhs_fast(y, dy, mf, md, fs, inp, m):
     allocate nothing), so a call passes its ~50 arrays without a reference-count update each; with
     the updates, perf showed them at two thirds of the kernel's time."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, False)
-    n = m.inv_inertia.shape[0]
+    inv_inertia = m.inv_inertia
+    n = inv_inertia.shape[0]
     for i in range(n):
-        dy[n + i] *= m.inv_inertia[i]
+        dy[n + i] *= inv_inertia[i]
 
 
 @njit(cache=True, inline="always")
 def _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc):
     """:func:`rhs` for any driveline: the common terms, the nl couplings and the friction rows."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, True)
+    nl_kind, nl_body, nl_par = m.nl_kind, m.nl_body, m.nl_par
+    u = inp.u
     n = m.inv_inertia.shape[0]
     # speed/angle couplings (elements/nl_dispatch.py)
-    for j in range(m.nl_kind.shape[0]):
-        a = m.nl_body[j, BODY_A]
-        b = m.nl_body[j, BODY_B]
-        t, _ = nl_torque(m.nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), m.nl_par[j], inp.u)
+    for j in range(nl_kind.shape[0]):
+        a = nl_body[j, BODY_A]
+        b = nl_body[j, BODY_B]
+        t, _ = nl_torque(nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), nl_par[j], u)
         if a >= 0:
             dy[n + a] -= t
         if b >= 0:
@@ -255,69 +300,83 @@ def _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc):
 def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
     """Torque sums in ``dy[n:]`` (and dy[:n] = speeds): engine, shafts, clutch dampers, meshes,
     drags, loads, torsional backlash and dogs; with ``full`` (a constant at each call site, so the
-    compiler drops the dead code) also the planetary carrier terms and oil films of the meshes."""
+    compiler drops the dead code) also the planetary carrier terms and oil films of the meshes.
+
+    The arrays are taken out of the records once, at the top (as locals the compiler keeps them
+    in registers across the loops; read through the record inside the loops, ``_rk4`` with this
+    body inlined ran 1.6x slower, measured)."""
+    shaft_body, shaft_par = m.shaft_body, m.shaft_par
+    clutch_body, clutch_par, clutch_exact = m.clutch_body, m.clutch_par, m.clutch_exact
+    mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil = (
+        m.mesh_body, m.mesh_par, m.mesh_exact, m.mesh_harm, m.mesh_harm_start, m.mesh_oil)
+    drag_body, drag_par, reldrag_body, reldrag_par = m.drag_body, m.drag_par, m.reldrag_body, m.reldrag_par
+    load_body, load_par = m.load_body, m.load_par
+    bl_body, bl_par, bl_exact, bl_sync = m.bl_body, m.bl_par, m.bl_exact, m.bl_sync
+    mesh_mode, clutch_stage, clutch_dir, bl_mode, sy_phase = md.mesh_mode, md.clutch_stage, md.clutch_dir, md.bl_mode, md.sy_phase
+    bl_ref = fs.bl_ref
+    eng_body, eng_mean, eng_order, eng_amp, eng_phase = inp.eng_body, inp.eng_mean, inp.eng_order, inp.eng_amp, inp.eng_phase
     n = m.inv_inertia.shape[0]
     for i in range(n):
         dy[i] = y[n + i]
         dy[n + i] = 0.0
     # engine torque on the crank angle
-    th_e = y[inp.eng_body]
-    te = inp.eng_mean
-    for j in range(inp.eng_order.shape[0]):
-        te += inp.eng_amp[j] * math.sin(inp.eng_order[j] * th_e + inp.eng_phase[j])  # 004 eq. 21
-    dy[n + inp.eng_body] += te
+    th_e = y[eng_body]
+    te = eng_mean
+    for j in range(eng_order.shape[0]):
+        te += eng_amp[j] * math.sin(eng_order[j] * th_e + eng_phase[j])  # 004 eq. 21
+    dy[n + eng_body] += te
     # shafts
-    for j in range(m.shaft_body.shape[0]):
-        a = m.shaft_body[j, BODY_A]
-        b = m.shaft_body[j, BODY_B]
-        t, _ = shaft_law(y[a] - y[b], y[n + a] - y[n + b], m.shaft_par[j])
+    for j in range(shaft_body.shape[0]):
+        a = shaft_body[j, BODY_A]
+        b = shaft_body[j, BODY_B]
+        t, _ = _shaft(shaft_par, j, y[a] - y[b], y[n + a] - y[n + b])
         dy[n + a] -= t  # tau_a = -T
         dy[n + b] += t  # tau_b = +T
     # clutch dampers
-    for j in range(m.clutch_body.shape[0]):
-        a = m.clutch_body[j, BODY_A]
-        b = m.clutch_body[j, BODY_B]
-        t, _ = clutch_damper_law(y[a] - y[b], y[n + a] - y[n + b], m.clutch_par[j], m.clutch_exact[j],
-                                 md.clutch_stage[j], md.clutch_dir[j])  # fmt: skip
+    for j in range(clutch_body.shape[0]):
+        a = clutch_body[j, BODY_A]
+        b = clutch_body[j, BODY_B]
+        t, _ = _clutch(clutch_par, j, y[a] - y[b], y[n + a] - y[n + b], clutch_exact[j], clutch_stage[j], clutch_dir[j])
         dy[n + a] -= t  # 004 eq. 15
         dy[n + b] += t  # 004 eq. 16
     # gear meshes (third body: planetary carrier)
-    for j in range(m.mesh_body.shape[0]):
-        force, _ = _mesh_force(y, n, m, md, j, full)
+    for j in range(mesh_body.shape[0]):
+        force, _ = _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil, mesh_mode,
+                               j, full)  # fmt: skip
         mf[j] = force
-        a = m.mesh_body[j, BODY_A]
-        b = m.mesh_body[j, BODY_B]
-        dy[n + a] -= m.mesh_par[j, MESH_RA] * force  # 004 eq. 17: tau_a = -r_a F
-        dy[n + b] += m.mesh_par[j, MESH_RB] * force  # 004 eq. 18: tau_b = +r_b F
+        a = mesh_body[j, BODY_A]
+        b = mesh_body[j, BODY_B]
+        dy[n + a] -= mesh_par[j, MESH_RA] * force  # 004 eq. 17: tau_a = -r_a F
+        dy[n + b] += mesh_par[j, MESH_RB] * force  # 004 eq. 18: tau_b = +r_b F
         if full:
-            c3 = m.mesh_body[j, MESH_BODY_C]
+            c3 = mesh_body[j, MESH_BODY_C]
             if c3 >= 0:
-                dy[n + c3] -= m.mesh_par[j, MESH_RC] * force  # tau_c = -(d delta / d theta_c) F
+                dy[n + c3] -= mesh_par[j, MESH_RC] * force  # tau_c = -(d delta / d theta_c) F
     # drags to ground
-    for j in range(m.drag_body.shape[0]):
-        i = m.drag_body[j]
-        t, _ = viscous_law(y[n + i], m.drag_par[j])
+    for j in range(drag_body.shape[0]):
+        i = drag_body[j]
+        t, _ = viscous_law(y[n + i], drag_par[j])
         dy[n + i] -= t  # 004 eq. 22
     # relative drags
-    for j in range(m.reldrag_body.shape[0]):
-        a = m.reldrag_body[j, BODY_A]
-        b = m.reldrag_body[j, BODY_B]
-        t, _ = viscous_law(y[n + a] - y[n + b], m.reldrag_par[j])  # 004 eq. 23, T_D4 = -t on body_a
+    for j in range(reldrag_body.shape[0]):
+        a = reldrag_body[j, BODY_A]
+        b = reldrag_body[j, BODY_B]
+        t, _ = viscous_law(y[n + a] - y[n + b], reldrag_par[j])  # 004 eq. 23, T_D4 = -t on body_a
         dy[n + a] -= t
         dy[n + b] += t
     # loads
-    for j in range(m.load_body.shape[0]):
-        i = m.load_body[j]
-        t, _ = load_law(y[n + i], m.load_par[j])
+    for j in range(load_body.shape[0]):
+        i = load_body[j]
+        t, _ = _load(load_par, j, y[n + i])
         dy[n + i] -= t
     # torsional backlash and engaged dog teeth
-    for j in range(m.bl_body.shape[0]):
-        if not _backlash_active(m, md, j):
+    for j in range(bl_body.shape[0]):
+        if not _backlash_active(bl_sync, sy_phase, j):
             continue
-        d, dd = _backlash_rel(y, n, m, fs, j)
-        t, _ = backlash_law(d, dd, m.bl_par[j], m.bl_exact[j], md.bl_mode[j])  # 003 eq. 1-3, 6
-        a = m.bl_body[j, BODY_A]
-        b = m.bl_body[j, BODY_B]
+        d, dd = _backlash_rel(y, n, bl_body, bl_ref, j)
+        t, _ = _backlash(bl_par, j, d, dd, bl_exact[j], bl_mode[j])  # 003 eq. 1-3, 6
+        a = bl_body[j, BODY_A]
+        b = bl_body[j, BODY_B]
         dy[n + a] -= t
         dy[n + b] += t
 
@@ -437,7 +496,7 @@ def init_modes(y, md, fs, m):
     locked; a slipping one takes the sign of its slip)."""
     n = m.inv_inertia.shape[0]
     for j in range(m.mesh_body.shape[0]):
-        d, _ = _mesh_delta(y, n, m, j, True)
+        d = _mesh_lin(y, 0, m.mesh_body, m.mesh_par, j, True)
         md.mesh_mode[j] = backlash_region(d, m.mesh_par[j, MESH_XB])
     for j in range(m.clutch_body.shape[0]):
         a = m.clutch_body[j, BODY_A]
@@ -445,7 +504,7 @@ def init_modes(y, md, fs, m):
         md.clutch_stage[j] = clutch_stage_region(y[a] - y[b], m.clutch_par[j, CD_PHI])
         md.clutch_dir[j] = _sign(y[n + a] - y[n + b])
     for j in range(m.bl_body.shape[0]):
-        d, _ = _backlash_rel(y, n, m, fs, j)
+        d, _ = _backlash_rel(y, n, m.bl_body, fs.bl_ref, j)
         md.bl_mode[j] = backlash_region(d, m.bl_par[j, BL_XB])
     for j in range(m.fc_body.shape[0]):
         w = _spd(y, n, m.fc_body[j, BODY_A]) - _spd(y, n, m.fc_body[j, BODY_B])
@@ -659,11 +718,9 @@ def _record(y, dy, mf, row, out_disp, out_vel, out_acc, out_force, m, n):
     """Mesh sample ``row``: delta, its rate (state ``y``), its acceleration (derivative ``dy``) and
     the mesh force of every mesh."""
     for j in range(m.mesh_body.shape[0]):
-        d, dd = _mesh_delta(y, n, m, j, True)
-        _, ddd = _mesh_delta(dy, n, m, j, True)  # dy = (speeds, accelerations): the rate of dd
-        out_disp[row, j] = d
-        out_vel[row, j] = dd
-        out_acc[row, j] = ddd
+        out_disp[row, j] = _mesh_lin(y, 0, m.mesh_body, m.mesh_par, j, True)
+        out_vel[row, j] = _mesh_lin(y, n, m.mesh_body, m.mesh_par, j, True)
+        out_acc[row, j] = _mesh_lin(dy, n, m.mesh_body, m.mesh_par, j, True)  # dy[n:] = accelerations
         out_force[row, j] = mf[j]
 
 
@@ -685,34 +742,44 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
     Returns s or 2 (none).
 
     Kinds (codes.py): mesh contact, clutch-damper stage, clutch-damper direction, backlash / dog
-    contact, friction slip reaches zero, locked friction breaks away."""
+    contact, friction slip reaches zero, locked friction breaks away.
+
+    Arrays taken out of the records once, at the top (see ``_rhs_terms``)."""
+    mesh_body, mesh_par, mesh_exact = m.mesh_body, m.mesh_par, m.mesh_exact
+    clutch_body, clutch_par, clutch_exact = m.clutch_body, m.clutch_par, m.clutch_exact
+    bl_body, bl_par, bl_exact, bl_sync = m.bl_body, m.bl_par, m.bl_exact, m.bl_sync
+    fc_body, fc_sync = m.fc_body, m.fc_sync
+    mesh_mode, clutch_stage, clutch_dir = md.mesh_mode, md.clutch_stage, md.clutch_dir
+    bl_mode, fc_mode, sy_phase = md.bl_mode, md.fc_mode, md.sy_phase
+    fc_cap, bl_ref = fs.fc_cap, fs.bl_ref
     n = m.inv_inertia.shape[0]
     best = 2.0
-    for j in range(m.mesh_body.shape[0]):
-        if not m.mesh_exact[j]:
+    for j in range(mesh_body.shape[0]):
+        if not mesh_exact[j]:
             continue
-        xb = m.mesh_par[j, MESH_XB]
-        d1, v1 = _mesh_delta(y1, n, m, j, True)
+        xb = mesh_par[j, MESH_XB]
+        d1 = _mesh_lin(y1, 0, mesh_body, mesh_par, j, True)
         r = backlash_region(d1, xb)
-        mode = md.mesh_mode[j]
+        mode = mesh_mode[j]
         if r == mode:
             continue
-        g0, v0 = _mesh_delta(y, n, m, j, True)
+        v1 = _mesh_lin(y1, n, mesh_body, mesh_par, j, True)
+        g0, v0 = _mesh_delta(y, n, mesh_body, mesh_par, j, True)
         s = _contact_root(g0, v0 * rem, d1, v1 * rem, xb, mode, r)
         if s < best:
             best = s
             ev[0] = EVENT_MESH_CONTACT
             ev[1] = j
             ev[2] = mode + (1 if r > mode else -1)
-    for j in range(m.clutch_body.shape[0]):
-        if not m.clutch_exact[j]:
+    for j in range(clutch_body.shape[0]):
+        if not clutch_exact[j]:
             continue
-        a = m.clutch_body[j, BODY_A]
-        b = m.clutch_body[j, BODY_B]
-        phi = m.clutch_par[j, CD_PHI]
+        a = clutch_body[j, BODY_A]
+        b = clutch_body[j, BODY_B]
+        phi = clutch_par[j, CD_PHI]
         d1 = y1[a] - y1[b]
         r = clutch_stage_region(d1, phi)
-        mode = md.clutch_stage[j]
+        mode = clutch_stage[j]
         if r != mode:
             s = _contact_root(y[a] - y[b], (y[n + a] - y[n + b]) * rem, d1, (y1[n + a] - y1[n + b]) * rem, phi, mode, r)
             if s < best:
@@ -722,9 +789,9 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
                 ev[2] = mode + (1 if r > mode else -1)
         dv1 = y1[n + a] - y1[n + b]
         rd = _sign(dv1)
-        if rd != 0 and rd != md.clutch_dir[j]:
+        if rd != 0 and rd != clutch_dir[j]:
             g0 = y[n + a] - y[n + b]
-            if md.clutch_dir[j] == 0:
+            if clutch_dir[j] == 0:
                 s = 0.0
             else:
                 s = hermite_root(g0, (f0[n + a] - f0[n + b]) * rem, dv1, (f1[n + a] - f1[n + b]) * rem)
@@ -733,31 +800,31 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
                 ev[0] = EVENT_CLUTCH_DIRECTION
                 ev[1] = j
                 ev[2] = rd
-    for j in range(m.bl_body.shape[0]):
-        if not _backlash_active(m, md, j) or not m.bl_exact[j]:
+    for j in range(bl_body.shape[0]):
+        if not _backlash_active(bl_sync, sy_phase, j) or not bl_exact[j]:
             continue
-        xb = m.bl_par[j, BL_XB]
-        d1, v1 = _backlash_rel(y1, n, m, fs, j)
+        xb = bl_par[j, BL_XB]
+        d1, v1 = _backlash_rel(y1, n, bl_body, bl_ref, j)
         r = backlash_region(d1, xb)
-        mode = md.bl_mode[j]
+        mode = bl_mode[j]
         if r == mode:
             continue
-        g0, v0 = _backlash_rel(y, n, m, fs, j)
+        g0, v0 = _backlash_rel(y, n, bl_body, bl_ref, j)
         s = _contact_root(g0, v0 * rem, d1, v1 * rem, xb, mode, r)
         if s < best:
             best = s
             ev[0] = EVENT_BACKLASH_CONTACT
             ev[1] = j
             ev[2] = mode + (1 if r > mode else -1)
-    for j in range(m.fc_body.shape[0]):
-        mode = md.fc_mode[j]
-        sy = m.fc_sync[j]
-        cap = fs.fc_cap[j]
-        a = m.fc_body[j, BODY_A]
-        b = m.fc_body[j, BODY_B]
+    for j in range(fc_body.shape[0]):
+        mode = fc_mode[j]
+        sy = fc_sync[j]
+        cap = fc_cap[j]
+        a = fc_body[j, BODY_A]
+        b = fc_body[j, BODY_B]
         if mode != FRICTION_LOCKED:
             if sy >= 0:
-                if md.sy_phase[sy] != SYNC_CONE:
+                if sy_phase[sy] != SYNC_CONE:
                     continue
             elif cap == 0.0:
                 continue  # open: no torque, its slip direction is re-derived at the next step
@@ -950,7 +1017,7 @@ def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_ve
 
 
 @njit(cache=True)
-def coupling_outputs(y, md, fs, inp, m, sc, out_torque, out_loss):
+def coupling_outputs(y, md, fs, inp, m, sc, cmap, out_torque, out_loss):
     """Transmitted torque T (N m) and loss power (W) of every coupling at state ``y`` (model order),
     from the same laws as the right-hand side.
 
@@ -962,27 +1029,28 @@ def coupling_outputs(y, md, fs, inp, m, sc, out_torque, out_loss):
     mf = np.empty(max(m.mesh_body.shape[0], 1))
     ft = np.zeros(max(m.fc_body.shape[0], 1))
     rhs(y, dy, mf, ft, md, fs, inp, m, sc)  # mesh forces and friction torques (locked: constraint torques)
-    for c in range(m.coupling_kind.shape[0]):
-        kind = m.coupling_kind[c]
-        j = m.coupling_local[c]
+    for c in range(cmap.coupling_kind.shape[0]):
+        kind = cmap.coupling_kind[c]
+        j = cmap.coupling_local[c]
         tq = 0.0
         loss = 0.0
         if kind == KIND_SHAFT:
             a = m.shaft_body[j, BODY_A]
             b = m.shaft_body[j, BODY_B]
-            tq, loss = shaft_law(y[a] - y[b], y[n + a] - y[n + b], m.shaft_par[j])
+            tq, loss = _shaft(m.shaft_par, j, y[a] - y[b], y[n + a] - y[n + b])
         elif kind == KIND_CLUTCH:
             a = m.clutch_body[j, BODY_A]
             b = m.clutch_body[j, BODY_B]
-            tq, loss = clutch_damper_law(y[a] - y[b], y[n + a] - y[n + b], m.clutch_par[j], m.clutch_exact[j],
+            tq, loss = _clutch(m.clutch_par, j, y[a] - y[b], y[n + a] - y[n + b], m.clutch_exact[j],
                                          md.clutch_stage[j], md.clutch_dir[j])  # friction part only # fmt: skip
         elif kind == KIND_MESH or kind == KIND_PLANETARY:
-            j0 = j if kind == KIND_MESH else m.pl_range[j, PL_FIRST]
-            j1 = j0 + 1 if kind == KIND_MESH else j0 + m.pl_range[j, PL_COUNT]
+            j0 = j if kind == KIND_MESH else cmap.pl_range[j, PL_FIRST]
+            j1 = j0 + 1 if kind == KIND_MESH else j0 + cmap.pl_range[j, PL_COUNT]
             for q in range(j0, j1):
                 if kind == KIND_MESH or (q - j0) % 2 == 0:  # planetary: the sun meshes (even rows)
                     tq += m.mesh_par[q, MESH_RA] * mf[q]
-                loss += _mesh_force(y, n, m, md, q, True)[1]
+                loss += _mesh_force(y, n, m.mesh_body, m.mesh_par, m.mesh_exact, m.mesh_harm, m.mesh_harm_start, m.mesh_oil,
+                                     md.mesh_mode, q, True)[1]  # fmt: skip
         elif kind == KIND_DRAG:
             tq, loss = viscous_law(y[n + m.drag_body[j]], m.drag_par[j])
         elif kind == KIND_RELDRAG:
@@ -990,7 +1058,7 @@ def coupling_outputs(y, md, fs, inp, m, sc, out_torque, out_loss):
             b = m.reldrag_body[j, BODY_B]
             tq, loss = viscous_law(y[n + a] - y[n + b], m.reldrag_par[j])
         elif kind == KIND_LOAD:
-            tq, loss = load_law(y[n + m.load_body[j]], m.load_par[j])
+            tq, loss = _load(m.load_par, j, y[n + m.load_body[j]])
         elif kind == KIND_NL:
             a = m.nl_body[j, BODY_A]
             b = m.nl_body[j, BODY_B]
@@ -1003,9 +1071,9 @@ def coupling_outputs(y, md, fs, inp, m, sc, out_torque, out_loss):
                 w = y[n + m.fc_body[fj, BODY_A]] - y[n + m.fc_body[fj, BODY_B]]
                 tq += ft[fj]
                 loss += ft[fj] * w
-            if _backlash_active(m, md, bj):
-                d, dd = _backlash_rel(y, n, m, fs, bj)
-                t_bl, l_bl = backlash_law(d, dd, m.bl_par[bj], m.bl_exact[bj], md.bl_mode[bj])
+            if _backlash_active(m.bl_sync, md.sy_phase, bj):
+                d, dd = _backlash_rel(y, n, m.bl_body, fs.bl_ref, bj)
+                t_bl, l_bl = _backlash(m.bl_par, bj, d, dd, m.bl_exact[bj], md.bl_mode[bj])
                 tq += t_bl
                 loss += l_bl
         else:  # KIND_FRICTION: clutch / brake

@@ -97,6 +97,7 @@ class Simulator:
         self.engine_body = engine_body
         self._engine_index = cm.body_index(engine_body)
         self._args = cm.kernel_args()
+        self._cmap = cm.coupling_map()
         n, nm = cm.n_bodies, cm.n_meshes
         ncd, nbl, nfc, nsy = (cm.clutch_body.shape[0], cm.bl_body.shape[0], cm.fc_body.shape[0], cm.sy_int.shape[0])
         self._y = np.zeros(2 * n)
@@ -235,7 +236,7 @@ class Simulator:
         ncp = len(cm.coupling_names)
         torque = np.empty(ncp)
         loss = np.empty(ncp)
-        coupling_outputs(y, md, fs, inp, self._args, self._scratch, torque, loss)
+        coupling_outputs(y, md, fs, inp, self._args, self._scratch, self._cmap, torque, loss)
         self._y[:] = y
         for a, b in zip(self._md, md):
             a[:] = b

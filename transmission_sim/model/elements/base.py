@@ -37,7 +37,7 @@ def body_or_ground(f: Fields, key: str, bodies: Sequence[str], default: str | No
     return name
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def xi(x: float, sigma: float) -> float:
     """Smoothed sign function xi(x, sigma) = 2/pi * atan(sigma*x)."""
     return 0.6366197723675814 * math.atan(sigma * x)  # 004 eq. 11b

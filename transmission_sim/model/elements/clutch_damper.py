@@ -105,7 +105,7 @@ class ClutchDamper:
         })  # fmt: skip
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def clutch_stage_region(d: float, phi: float) -> int:
     """Stage of the exact form at ``d``: +1 above ``phi``, -1 below ``-phi``, else 0."""
     if d > phi:
@@ -115,7 +115,7 @@ def clutch_stage_region(d: float, phi: float) -> int:
     return 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def clutch_torque_exact(
     d: float, k1: float, k2: float, phi: float, h1: float, h2: float, stage: int, direction: int
 ) -> tuple[float, float]:
@@ -140,7 +140,7 @@ def clutch_torque_exact(
     return tc1 + tc2, tc2 - tc2_mid  # 004 eq. 9
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def clutch_torque_smoothed(
     d: float, dv: float, k1: float, k2: float, phi: float, h1: float, h2: float, sigma: float, sigma_v: float
 ) -> tuple[float, float]:
@@ -154,17 +154,13 @@ def clutch_torque_smoothed(
     return tc1 + tc2, t_f  # 004 eq. 9
 
 
-@njit(cache=True, inline="always")
-def clutch_damper_law(d, dv, p, exact, stage, direction):
+@njit(cache=True, _nrt=False)
+def clutch_damper_law(d, dv, k1, k2, phi, h1, h2, sigma, sigma_v, exact, stage, direction):
     """(T, loss_w): transmitted torque (N m) at twist ``d`` (rad) and rate ``dv`` (rad/s), and the
-    friction loss ``T_f * dv`` (W); ``p`` = packed row; ``exact``: the exact form in ``stage`` and
-    ``direction`` (frozen modes), else the smoothed form."""
+    friction loss ``T_f * dv`` (W); ``k1 .. sigma_v`` = the CD_* columns; ``exact``: the exact form
+    in ``stage`` and ``direction`` (frozen modes), else the smoothed form."""
     if exact:
-        t, t_f = clutch_torque_exact(
-            d, p[CD_K1], p[CD_K2], p[CD_PHI], p[CD_H1], p[CD_H2], stage, direction
-        )  # 004 eq. 10-11
+        t, t_f = clutch_torque_exact(d, k1, k2, phi, h1, h2, stage, direction)  # 004 eq. 10-11
     else:
-        t, t_f = clutch_torque_smoothed(
-            d, dv, p[CD_K1], p[CD_K2], p[CD_PHI], p[CD_H1], p[CD_H2], p[CD_SIGMA], p[CD_SIGMA_V]
-        )  # 004 eq. 12
+        t, t_f = clutch_torque_smoothed(d, dv, k1, k2, phi, h1, h2, sigma, sigma_v)  # 004 eq. 12
     return t, t_f * dv

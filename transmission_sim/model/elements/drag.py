@@ -43,7 +43,7 @@ class Drag:
         return el
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def viscous_law(w, c):
     """(T, loss_w): viscous torque ``c w`` (N m) at (relative) speed ``w`` (rad/s) and its loss (W);
     drag to ground (004 eq. 22) and relative drag (004 eq. 23)."""

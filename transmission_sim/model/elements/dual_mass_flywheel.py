@@ -111,7 +111,7 @@ class DualMassFlywheel:
         )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def dual_mass_flywheel_torque(d, wa, wb, p, u):  # noqa: ARG001 - u unused (uniform nl signature)
     """(T, loss_w): DMF torque (N m) from body_a to body_b at twist ``d`` (rad), and the loss (W)."""
     k1 = p[0]

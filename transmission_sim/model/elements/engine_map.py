@@ -142,7 +142,7 @@ class EngineMap:
         return -float(engine_map_torque(0.0, speed_rad_s, 0.0, p, u)[0])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def _segment(x: float, p: np.ndarray, i0: int, n: int) -> tuple[int, float]:
     """(k, t): x clamped to axis p[i0:i0+n] lies at p[i0+k] + t*(p[i0+k+1] - p[i0+k]), 0 <= t <= 1."""
     if x <= p[i0]:
@@ -155,7 +155,7 @@ def _segment(x: float, p: np.ndarray, i0: int, n: int) -> tuple[int, float]:
     return k, (x - p[i0 + k]) / (p[i0 + k + 1] - p[i0 + k])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def engine_map_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d unused)
     """(T, loss_w): T = -T_e (N m, the engine drives body_a) and T * w (W, negative when driving).
 

@@ -228,7 +228,7 @@ def _oil_film(f: Fields) -> Any:
     return OilFilm.from_fields(f.sub("oil_film"))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def backlash_region(d: float, xb: float) -> int:
     """Contact state at ``d``: +1 drive flank, -1 coast flank, 0 in the gap (004 eq. 13)."""
     if d > xb:
@@ -238,7 +238,7 @@ def backlash_region(d: float, xb: float) -> int:
     return 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def backlash_exact(d: float, xb: float, mode: int) -> tuple[float, float]:
     """Exact (f, h) in contact state ``mode`` (004 eq. 13); h = 1 in contact, 0 in the gap."""
     if mode > 0:
@@ -248,7 +248,7 @@ def backlash_exact(d: float, xb: float, mode: int) -> tuple[float, float]:
     return 0.0, 0.0  # 004 eq. 13, |delta| <= x_b
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def backlash_smoothed(d: float, xb: float, sigma: float) -> tuple[float, float]:
     """Smoothed (f, h) (004 eq. 14); h is the matching smoothed contact indicator."""
     x_m = xi(d - xb, sigma)  # 004 eq. 11b
@@ -258,7 +258,7 @@ def backlash_smoothed(d: float, xb: float, sigma: float) -> tuple[float, float]:
     return f, h
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: int) -> float:
     """k (N/m) at driver angle ``theta_a``; harm rows = (order*teeth_a, amplitude, phase), 003 eq. 4."""
     k = k_m
@@ -267,22 +267,23 @@ def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: in
     return k
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def damping_weight(hc, always):
     """Weight of the viscous term: the contact weight ``hc`` of the backlash function, or 1 in the
     gap too with ``damping: always`` (``always`` = 1.0; 003 eq. 1-3 write c outside f_b)."""
     return hc + always * (1.0 - hc)
 
 
-@njit(cache=True, inline="always")
-def mesh_law(d, dd, k, p, exact, mode):
+@njit(cache=True, _nrt=False)
+def mesh_law(d, dd, k, c, xb, sigma, always, exact, mode):
     """(F, loss_w): mesh force (N, along the line of action) at delta ``d`` (m), rate ``dd`` (m/s)
-    and stiffness ``k`` (N/m), and the damping loss (W); ``p`` = packed row; ``exact``: 004 eq. 13
-    in contact ``mode``, else eq. 14. Oil film not included (oil_film.py)."""
+    and stiffness ``k`` (N/m), and the damping loss (W); ``c, xb, sigma, always`` = the MESH_C,
+    MESH_XB, MESH_SIGMA, MESH_DAMP_ALWAYS columns; ``exact``: 004 eq. 13 in contact ``mode``, else
+    eq. 14. Oil film not included (oil_film.py)."""
     if exact:
-        f, hc = backlash_exact(d, p[MESH_XB], mode)  # 004 eq. 13
+        f, hc = backlash_exact(d, xb, mode)  # 004 eq. 13
     else:
-        f, hc = backlash_smoothed(d, p[MESH_XB], p[MESH_SIGMA])  # 004 eq. 14
-    w = damping_weight(hc, p[MESH_DAMP_ALWAYS])  # 003 eq. 1-3 with damping: always
-    cdd = p[MESH_C] * dd
+        f, hc = backlash_smoothed(d, xb, sigma)  # 004 eq. 14
+    w = damping_weight(hc, always)  # 003 eq. 1-3 with damping: always
+    cdd = c * dd
     return k * f + cdd * w, cdd * dd * w  # F = k f + c ddelta (in contact)

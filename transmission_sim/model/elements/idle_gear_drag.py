@@ -218,7 +218,7 @@ class IdleGearDrag:
         return tuple(row)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def churning_coefficient(w, nu, r, c_low, c_high):
     """C_m (-) at |omega| = ``w`` > 0 (002 eq. 11-12), linear in Re between 6000 and 9000."""
     fr = w * w * r / GRAVITY_M_S2  # 002 eq. 11
@@ -233,7 +233,7 @@ def churning_coefficient(w, nu, r, c_low, c_high):
     return (1.0 - lam) * lo + lam * hi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def idle_gear_drag_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, u unused (uniform nl signature)
     """(T, loss_w): drag torque (N m) from the idle gear (body_a) to body_b and its loss (W)."""
     dw = wa - wb

@@ -51,9 +51,9 @@ class LoadTorque:
         return pack_load(self.torque_nm, 0.0)
 
 
-@njit(cache=True, inline="always")
-def load_law(w, p):
-    """(T, loss_w): torque taken from the body (N m) at its speed ``w`` (rad/s), ``T = T_L + c w``,
-    and the power it takes (W)."""
-    t = p[LOAD_TORQUE] + p[LOAD_C] * w
+@njit(cache=True, _nrt=False)
+def load_law(w, t_l, c):
+    """(T, loss_w): torque taken from the body (N m) at its speed ``w`` (rad/s), ``T = T_L + c w``
+    (LOAD_TORQUE, LOAD_C), and the power it takes (W)."""
+    t = t_l + c * w
     return t, t * w

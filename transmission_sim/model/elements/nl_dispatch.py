@@ -23,7 +23,7 @@ from .wet_clutch_drag import wet_clutch_drag_torque
 __all__ = ["nl_torque"]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def nl_torque(kind, d, wa, wb, p, u):
     if kind == 6:  # engine_map
         return engine_map_torque(d, wa, wb, p, u)

@@ -97,7 +97,7 @@ def pack_oil(film: OilFilm | None) -> tuple[float, ...]:
     return packed(OIL_WIDTH, {OIL_ON: 1.0, OIL_A: a, OIL_B: b, OIL_HMIN: hmin})
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def oil_film_force_loss(d, dd, xb, a, b, hmin):
     """(F, loss_w): film force (N, gear_mesh sign) at delta ``d`` (m), rate ``dd`` (m/s), and the
     squeeze loss (W); ``a, b, hmin`` = ``OilFilm.kernel_row()`` (scalars, not a row view: a view in

@@ -56,9 +56,10 @@ class Shaft:
         return packed(SHAFT_WIDTH, {SHAFT_K: self.stiffness_nm_rad, SHAFT_C: self.damping_nms_rad})
 
 
-@njit(cache=True, inline="always")
-def shaft_law(d_rad, dv_rad_s, p):
-    """(T, loss_w): transmitted torque (N m) at twist ``d_rad`` and twist rate ``dv_rad_s``, and
-    the viscous loss (W); ``p`` = the shaft's packed row."""
-    cdv = p[SHAFT_C] * dv_rad_s
-    return p[SHAFT_K] * d_rad + cdv, cdv * dv_rad_s  # 004 eq. 16 (k_S term) + viscous
+@njit(cache=True, _nrt=False)
+def shaft_law(d_rad, dv_rad_s, k, c):
+    """(T, loss_w): transmitted torque (N m) at twist ``d_rad`` and twist rate ``dv_rad_s`` of a
+    shaft of stiffness ``k`` (SHAFT_K) and damping ``c`` (SHAFT_C), and the viscous loss (W).
+    Scalars, not the packed row: a row in the argument list costs the kernel ~8 % (measured)."""
+    cdv = c * dv_rad_s
+    return k * d_rad + cdv, cdv * dv_rad_s  # 004 eq. 16 (k_S term) + viscous

@@ -65,7 +65,7 @@ class SpeedController:
         return (self.gain_nms_rad, self.reference_speed_rad_s)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def speed_controller_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, wb, u unused (uniform nl signature)
     """(T, absorbed_w): dyno torque (N m) taken from body_a and the power it absorbs (W)."""
     t = p[0] * (wa - p[1])  # dyno speed hold

@@ -184,7 +184,7 @@ class RoadLoad:
         )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def tyre_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d, u unused)
     """(T, loss_w): tyre torque from wheel a to vehicle body b (N m) and slip power (W).
 
@@ -200,7 +200,7 @@ def tyre_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d, u unus
     return r * fx, fx * slip_v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def road_load_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d, u unused)
     """(T, loss_w): road-load torque on the vehicle body (N m, tau_a = -T) and the power dissipated
     by rolling resistance and drag (W).

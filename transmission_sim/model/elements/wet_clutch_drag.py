@@ -119,7 +119,7 @@ class WetClutchDrag:
         return "mist"
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def wet_clutch_drag_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, u unused (uniform nl signature)
     """(T, loss_w): drag torque (N m) from body_a to body_b and its loss power (W)."""
     ri = p[0]
