@@ -1,12 +1,20 @@
 """Linear modal analysis: natural frequencies and mode shapes of the undamped, linearised model.
 
-Mass matrix ``M = diag(I)``; stiffness ``K`` from each element's tangent at zero deflection, with
-every backlash closed (in contact): shaft ``k``, clutch damper stage-1 ``k_c1`` (004 eq. 1-2), torsional
-backlash ``k``, gear mesh mean stiffness ``k_m`` on ``[r_a, -r_b]`` (004 eq. 3-7, in this project's
-sign convention), planetary meshes on their three-body rows. Friction clutches, synchronizers and
-nl elements are left out (open).
-``K phi = omega^2 M phi`` is solved with ``scipy.linalg.eigh``. One rigid-body (zero) mode per group
-of connected bodies is dropped and reported in ``rigid_shapes``.
+Mass matrix ``M = diag(I)``; stiffness ``K = sum_e k_e g_e g_e^T`` over the linear terms of every
+coupling (:func:`linear_terms`), each element linearised by its own module at the modal operating
+point: every backlash closed (in contact), clutch dampers and dual-mass flywheels in their first
+stage, synchronizers with the dogs engaged at the start as their dog stiffness (shaft ``k``,
+clutch damper ``k_c1`` 004 eq. 1-2, mesh mean ``k_m`` on ``[r_a, -r_b]`` 004 eq. 3-7, planetary
+meshes on their three-body rows). An ``nl`` element (speed/angle law, ``elements/nl_dispatch.py``)
+is linearised numerically: the central difference of its compiled law in the twist, at the twist
+its class names (``linear_twist_rad()``, default 0) and at rest. Friction clutches that start
+with a capacity are locked: constraints ``theta_a = theta_b`` (or ``= 0`` to ground), eliminated
+on the null space ``T`` of the constraint rows; slipping ones, open synchronizers, drags and
+loads add no stiffness.
+
+``T^T K T q = omega^2 T^T M T q`` is solved with ``scipy.linalg.eigh``. The rigid-body (zero)
+modes, one per free subsystem under that lock state (the null space of ``T^T K T``, its size from
+the rank), are dropped from the frequencies and reported in ``rigid_shapes``.
 
 Mode shapes are referred to the rigid ratios, ``theta_i / ratio_i`` (the rigid mode is all ones, as
 in 004 Table 3), then scaled so the entry of largest magnitude is +1.
@@ -19,11 +27,13 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .elements import ClutchDamper, GearMesh, PlanetarySet, Shaft, TorsionalBacklash
+from .elements import NL_TYPES
+from .elements.base import LinearTerm
+from .elements.nl_dispatch import nl_torque
 from .kinematics import rigid_ratios
 from .schema import ModelDescription
 
-__all__ = ["Modes", "modal_analysis", "stiffness_matrix"]
+__all__ = ["Modes", "linear_terms", "modal_analysis", "rigid_ties", "stiffness_matrix"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,33 +55,53 @@ class Modes:
     rigid_shapes: np.ndarray
 
 
-def stiffness_matrix(model: ModelDescription) -> np.ndarray:
-    """Tangent stiffness at zero deflection, backlash closed (N m/rad)."""
-    names = model.body_names
-    n = len(names)
-    k = np.zeros((n, n))
+def _nl_terms(c: object) -> list[LinearTerm]:
+    """Numerical tangent stiffness of an nl element's compiled law at its linearisation twist."""
+    row = np.zeros(max(len(c.kernel_row()), 1))  # type: ignore[attr-defined]
+    row[: len(c.kernel_row())] = c.kernel_row()  # type: ignore[attr-defined]
+    u = np.zeros(8)
+    d0 = float(c.linear_twist_rad()) if hasattr(c, "linear_twist_rad") else 0.0
+    h = 1e-7 * max(1.0, abs(d0))
+    k = (nl_torque(c.KERNEL_ID, d0 + h, 0.0, 0.0, row, u)[0]
+         - nl_torque(c.KERNEL_ID, d0 - h, 0.0, 0.0, row, u)[0]) / (2 * h)  # type: ignore[attr-defined] # fmt: skip
+    if not k > 0.0:  # a speed law (drag, tyre, engine map): no stiffness
+        return []
+    from .elements.base import twist_term
+
+    return [twist_term(c.body_a, c.body_b, float(k))]  # type: ignore[attr-defined]
+
+
+def linear_terms(model: ModelDescription) -> list[tuple[str, LinearTerm]]:
+    """(coupling name, term) of every coupling's linearisation at the modal operating point."""
+    out: list[tuple[str, LinearTerm]] = []
     for c in model.couplings:
-        if isinstance(c, PlanetarySet):
-            for _, a, b, cc, ca, cb, ccc in c.mesh_coefficients():
-                g = np.zeros(n)
-                g[names.index(a)] += ca
-                g[names.index(b)] += cb
-                g[names.index(cc)] += ccc
-                k += c.stiffness_n_m * np.outer(g, g)
-            continue
-        if isinstance(c, (Shaft, ClutchDamper, TorsionalBacklash)):
-            kc = c.stage1_stiffness_nm_rad if isinstance(c, ClutchDamper) else c.stiffness_nm_rad
-            g = np.zeros(n)
-            g[names.index(c.body_a)] = 1.0
-            g[names.index(c.body_b)] = -1.0
-        elif isinstance(c, GearMesh):
-            kc = c.stiffness_n_m
-            g = np.zeros(n)
-            g[names.index(c.body_a)] = c.base_radius_a_m  # delta = r_a theta_a - r_b theta_b
-            g[names.index(c.body_b)] = -c.base_radius_b_m
-        else:
-            continue
-        k += kc * np.outer(g, g)  # 004 eq. 7
+        terms = _nl_terms(c) if isinstance(c, NL_TYPES) else c.linear_terms()
+        out += [(c.name, t) for t in terms]
+    return out
+
+
+def rigid_ties(model: ModelDescription) -> np.ndarray:
+    """Constraint rows (n_ties, n_bodies) of the elements locked at the start (friction clutches)."""
+    names = model.body_names
+    rows = []
+    for c in model.couplings:
+        for tie in getattr(c, "rigid_ties", lambda: [])():
+            g = np.zeros(len(names))
+            for body, coef in tie:
+                g[names.index(body)] += coef
+            rows.append(g)
+    return np.array(rows).reshape(len(rows), len(names))
+
+
+def stiffness_matrix(model: ModelDescription) -> np.ndarray:
+    """Tangent stiffness at the modal operating point (N m/rad), all bodies (ties not applied)."""
+    names = model.body_names
+    k = np.zeros((len(names), len(names)))
+    for _, t in linear_terms(model):
+        g = np.zeros(len(names))
+        for body, coef in t.coefficients:
+            g[names.index(body)] += coef
+        k += t.stiffness * np.outer(g, g)  # 004 eq. 7
     return k
 
 
@@ -89,15 +119,20 @@ def modal_analysis(model: ModelDescription, reference_body: str | None = None) -
     """
     m = np.array([b.inertia_kg_m2 for b in model.bodies])
     k = stiffness_matrix(model)
-    ratio, group = rigid_ratios(model, reference_body)
-    n_rigid = int(group.max()) + 1
-    w2, vec = scipy.linalg.eigh(k, np.diag(m))
+    ratio, _ = rigid_ratios(model, reference_body)
+    ties = rigid_ties(model)
+    t = scipy.linalg.null_space(ties) if ties.shape[0] else np.eye(len(m))  # locked clutches eliminated
+    kr = t.T @ k @ t
+    mr = t.T @ np.diag(m) @ t
+    n_free = kr.shape[0]
+    scale = float(np.abs(kr).max()) if kr.size else 0.0
+    n_rigid = n_free - (np.linalg.matrix_rank(kr, tol=1e-9 * scale) if scale > 0.0 else 0)
+    w2, q = scipy.linalg.eigh(kr, mr)
     order = np.argsort(w2)
-    w2, vec = w2[order], vec[:, order]
-    referred = vec / ratio[:, None]
-    rigid = np.zeros((len(m), n_rigid))
-    for g in range(n_rigid):
-        rigid[group == g, g] = 1.0
+    w2, q = w2[order], q[:, order]
+    referred = (t @ q) / ratio[:, None]
+    rigid = referred[:, :n_rigid]
+    rigid = np.column_stack([_normalise(rigid[:, j]) for j in range(n_rigid)]) if n_rigid else rigid
     flex = referred[:, n_rigid:]
     shapes = np.column_stack([_normalise(flex[:, j]) for j in range(flex.shape[1])]) if flex.shape[1] else flex
     freqs = np.sqrt(np.clip(w2[n_rigid:], 0.0, None)) / (2 * np.pi)

@@ -33,6 +33,7 @@ from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
 from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
 from .elements.shaft import SHAFT_C, SHAFT_K
 from .elements.torsional_backlash import BL_C, BL_K
+from .modal import linear_terms
 from .errors import ModelError
 from .actuation import Actuation
 from .kernel import advance, coupling_outputs, init_modes, refresh_modes, rhs
@@ -262,7 +263,9 @@ class Simulator:
 
     # -- checks --------------------------------------------------------------------------------
     def _check_stability(self) -> None:
-        """Warn when a linear rate of the model exceeds the RK4 stability limit at substep_s."""
+        """Warn when a linear rate of the model exceeds the RK4 stability limit at substep_s: the
+        packed rows (time-varying mesh stiffness at its peak, smoothed clutch friction, every dog
+        row) and every element's linear terms (``modal.linear_terms``)."""
         cm = self.cm
         inv = cm.inv_inertia
         rates = []
@@ -285,6 +288,10 @@ class Simulator:
             k, c = cm.bl_par[j, BL_K], cm.bl_par[j, BL_C]
             w = inv[a] + inv[b]
             rates += [np.sqrt(k * w), c * w]
+        names = cm.body_names
+        for _, term in linear_terms(cm.model):  # every element's own linearisation: drags, loads, nl laws too
+            w = sum(coef * coef * inv[names.index(body)] for body, coef in term.coefficients)
+            rates += [np.sqrt(term.stiffness * w), term.damping * w]
         worst = max(rates, default=0.0) * self.substep_s
         if worst > 2.5:
             warnings.warn(

@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from numba import njit
 
 from ..fields import Fields
 
-__all__ = ["GROUND", "NL_WIDTH", "body_or_ground", "body_ref", "packed", "xi"]
+__all__ = ["GROUND", "NL_WIDTH", "LinearTerm", "body_or_ground", "body_ref", "packed", "twist_term", "xi"]
 
 NL_WIDTH = 64  # columns of CompiledModel.nl_par: the longest kernel_row() an nl element may have
 GROUND = "ground"  # reserved body name: the housing (angle and speed 0); never declared under bodies:
@@ -50,3 +51,21 @@ def packed(width: int, columns: dict[int, float]) -> tuple[float, ...]:
     if sorted(columns) != list(range(width)):
         raise ValueError(f"packed row: columns {sorted(columns)} do not cover 0..{width - 1} once each")
     return tuple(float(columns[i]) for i in range(width))
+
+
+@dataclass(frozen=True)
+class LinearTerm:
+    """One term of an element's linearisation at the modal operating point (every backlash closed,
+    clutch dampers in their first stage, the initial lock state): a generalized deflection
+    ``q = sum coef_i * theta_i`` (``coefficients``: body name -> coef, m or 1; ground left out)
+    with tangent stiffness ``stiffness`` (N m/rad for coef 1, N/m for a mesh's radii) and viscous
+    damping ``damping`` (same units per second). K += stiffness g g^T, C += damping g g^T."""
+
+    coefficients: tuple[tuple[str, float], ...]
+    stiffness: float
+    damping: float = 0.0
+
+
+def twist_term(body_a: str, body_b: str, stiffness: float, damping: float = 0.0) -> LinearTerm:
+    """The term of a torsional element between ``body_a`` and ``body_b`` (q = theta_a - theta_b)."""
+    return LinearTerm(tuple((b, c) for b, c in ((body_a, 1.0), (body_b, -1.0)) if b != GROUND), stiffness, damping)

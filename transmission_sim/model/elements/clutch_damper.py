@@ -44,7 +44,7 @@ from typing import ClassVar, Literal
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, packed, xi
+from .base import LinearTerm, body_ref, packed, twist_term, xi
 
 __all__ = ["CD_WIDTH", "ClutchDamper", "clutch_damper_law", "clutch_stage_region", "clutch_torque_exact",
            "clutch_torque_smoothed"]  # fmt: skip
@@ -95,6 +95,10 @@ class ClutchDamper:
         )
         f.done()
         return el
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """Stage 1 (k_c1, 004 eq. 1-2); the hysteresis is friction, not damping."""
+        return [twist_term(self.body_a, self.body_b, self.stage1_stiffness_nm_rad)]
 
     def pack(self) -> tuple[float, ...]:
         """The kernel row of this damper (``CD_*`` columns)."""

@@ -17,7 +17,7 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref
+from .base import LinearTerm, body_ref
 
 __all__ = ["Drag", "viscous_law"]
 
@@ -31,6 +31,9 @@ class Drag:
     name: str
     body: str
     coefficient_nms_rad: float
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return [LinearTerm(((self.body, 1.0),), 0.0, self.coefficient_nms_rad)]  # to ground
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> Drag:

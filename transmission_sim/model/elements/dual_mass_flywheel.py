@@ -96,6 +96,11 @@ class DualMassFlywheel:
         f.done()
         return el
 
+    def linear_twist_rad(self) -> float:
+        """Twist where ``modes`` linearises the law: the middle of stage 1 (free play closed, the
+        counterpart of a closed backlash); the tangent there is K1 (002 T_DMF)."""
+        return 0.5 * (self.free_play_half_angle_rad + self.stage2_angle_rad)
+
     def kernel_row(self) -> tuple[float, ...]:
         """(K1, K2, t0, t1, M0, c, s, s_v, kappa) - the ``p`` of :func:`dual_mass_flywheel_torque`."""
         return (

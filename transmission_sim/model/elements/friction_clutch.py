@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from typing import ClassVar, Literal
 
 from ..fields import Fields
-from .base import body_or_ground, body_ref, packed
+from .base import GROUND, LinearTerm, body_or_ground, body_ref, packed
 
 __all__ = ["FC_WIDTH", "FrictionClutch", "pack_friction"]
 
@@ -64,6 +64,16 @@ class FrictionClutch:
     kiss_point_offset_nm: float = 0.0
     torque_per_pressure_nm_pa: float = 0.0
     initial_capacity_nm: float = 0.0
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return []  # no stiffness: a locked clutch is a constraint (rigid_ties), a slipping one transmits its capacity
+
+    def rigid_ties(self) -> list[tuple[tuple[str, float], ...]]:
+        """Constraint rows ``sum coef theta = 0`` at the modal operating point: locked if it starts
+        with a capacity (``initial_capacity_nm > 0``), open otherwise."""
+        if self.initial_capacity_nm <= 0.0:
+            return []
+        return [tuple((b, c) for b, c in ((self.body_a, 1.0), (self.body_b, -1.0)) if b != GROUND)]
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> FrictionClutch:

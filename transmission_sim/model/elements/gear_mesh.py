@@ -44,7 +44,7 @@ import numpy as np
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, packed, xi
+from .base import LinearTerm, body_ref, packed, xi
 
 __all__ = [
     "HARM_AMPLITUDE",
@@ -199,6 +199,10 @@ class GearMesh:
                 )
         f.done()
         return el
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """Mean stiffness k_m on delta = r_a theta_a - r_b theta_b, in contact (004 eq. 3-7)."""
+        return [LinearTerm(((self.body_a, self.base_radius_a_m), (self.body_b, -self.base_radius_b_m)), self.stiffness_n_m)]
 
     def effective_mass_kg(self, inertia_a_kg_m2: float, inertia_b_kg_m2: float) -> float:
         """m_e = I_a*I_b / (I_a*r_b^2 + I_b*r_a^2) (kg), 003 eq. 5."""

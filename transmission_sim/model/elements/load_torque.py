@@ -16,7 +16,7 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, packed
+from .base import LinearTerm, body_ref, packed
 
 __all__ = ["LOAD_WIDTH", "LoadTorque", "load_law", "pack_load"]
 
@@ -40,6 +40,9 @@ class LoadTorque:
     name: str
     body: str
     torque_nm: float
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return []  # a constant torque: no stiffness, no damping
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> LoadTorque:

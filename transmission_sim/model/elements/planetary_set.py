@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..fields import Fields
-from .base import body_ref
+from .base import LinearTerm, body_ref
 
 __all__ = ["PL_COUNT", "PL_FIRST", "PlanetarySet"]
 
@@ -55,6 +55,11 @@ class PlanetarySet:
     stiffness_n_m: float
     half_backlash_m: float = 0.0
     damping_ns_m: float = 0.0
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """One three-body term per mesh (sun-planet, planet-ring), in contact."""
+        return [LinearTerm(((a, ca), (b, cb), (c, cc)), self.stiffness_n_m, self.damping_ns_m)
+                for _, a, b, c, ca, cb, cc in self.mesh_coefficients()]
 
     def mesh_coefficients(self) -> list[tuple[str, str, str, str, float, float, float]]:
         """(mesh name, a, b, carrier, c_a, c_b, c_c) per mesh: delta = c_a th_a + c_b th_b + c_c th_c."""

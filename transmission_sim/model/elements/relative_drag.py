@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..fields import Fields
-from .base import body_ref
+from .base import LinearTerm, body_ref, twist_term
 
 __all__ = ["RelativeDrag"]
 
@@ -31,6 +31,9 @@ class RelativeDrag:
     body_a: str
     body_b: str
     coefficient_nms_rad: float
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return [twist_term(self.body_a, self.body_b, 0.0, self.coefficient_nms_rad)]
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> RelativeDrag:

@@ -17,7 +17,7 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, packed
+from .base import LinearTerm, body_ref, packed, twist_term
 
 __all__ = ["SHAFT_C", "SHAFT_K", "SHAFT_WIDTH", "Shaft", "shaft_law"]
 
@@ -50,6 +50,9 @@ class Shaft:
         )
         f.done()
         return el
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return [twist_term(self.body_a, self.body_b, self.stiffness_nm_rad, self.damping_nms_rad)]
 
     def pack(self) -> tuple[float, ...]:
         """The kernel row of this shaft (``SHAFT_*`` columns)."""

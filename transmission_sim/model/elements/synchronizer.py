@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..fields import Fields
-from .base import body_ref, packed
+from .base import LinearTerm, body_ref, packed, twist_term
 
 __all__ = ["SY_INT_WIDTH", "SY_WIDTH", "Synchronizer"]
 
@@ -93,6 +93,17 @@ class Synchronizer:
     @property
     def dog_pitch_rad(self) -> float:
         return 2.0 * math.pi / self.dog_teeth
+
+    @property
+    def engaged_at_start(self) -> bool:
+        """True if the sleeve starts at or beyond the dogs of this gear."""
+        return self.side * self.initial_position_m >= self.dog_position_m
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """The dog teeth in contact if engaged at the start, else nothing (cone open)."""
+        if not self.engaged_at_start:
+            return []
+        return [twist_term(self.gear, self.shaft, self.dog_stiffness_nm_rad, self.dog_damping_nms_rad)]
 
     def pack(self) -> tuple[float, ...]:
         """The float kernel row (``SY_*`` columns); the integer row is wired by compile.py."""

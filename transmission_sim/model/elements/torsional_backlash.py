@@ -29,7 +29,7 @@ from typing import ClassVar, Literal
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref, packed
+from .base import LinearTerm, body_ref, packed, twist_term
 from .gear_mesh import backlash_exact, backlash_smoothed, damping_weight
 
 __all__ = ["BL_C", "BL_DAMP_ALWAYS", "BL_K", "BL_SIGMA", "BL_WIDTH", "BL_XB", "TorsionalBacklash", "backlash_law", "pack_backlash"]
@@ -85,6 +85,10 @@ class TorsionalBacklash:
             raise f.error("body_b", f"needs two different bodies, got {el.body_b!r} twice")
         f.done()
         return el
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """In contact (clearance closed)."""
+        return [twist_term(self.body_a, self.body_b, self.stiffness_nm_rad, self.damping_nms_rad)]
 
     def pack(self) -> tuple[float, ...]:
         return pack_backlash(self.stiffness_nm_rad, self.damping_nms_rad, self.half_clearance_rad, self.sigma_rad,

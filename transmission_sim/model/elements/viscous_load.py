@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..fields import Fields
-from .base import body_ref
+from .base import LinearTerm, body_ref
 from .load_torque import pack_load
 
 __all__ = ["ViscousLoad"]
@@ -28,6 +28,9 @@ class ViscousLoad:
     name: str
     body: str
     coefficient_nms_rad: float
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return [LinearTerm(((self.body, 1.0),), 0.0, self.coefficient_nms_rad)]  # to ground
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> ViscousLoad:
