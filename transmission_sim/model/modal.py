@@ -6,8 +6,9 @@ point: every backlash closed (in contact), clutch dampers and dual-mass flywheel
 stage, synchronizers with the dogs engaged at the start as their dog stiffness (shaft ``k``,
 clutch damper ``k_c1`` 004 eq. 1-2, mesh mean ``k_m`` on ``[r_a, -r_b]`` 004 eq. 3-7, planetary
 meshes on their three-body rows). An ``nl`` element (speed/angle law, ``elements/nl_dispatch.py``)
-is linearised numerically: the central difference of its compiled law in the twist, at the twist
-its class names (``linear_twist_rad()``, default 0) and at rest. Friction clutches that start
+is linearised numerically: central differences of its compiled law in the twist (stiffness) and in
+the speed of body_a (damping, for the stability estimate), at the twist its class names
+(``linear_twist_rad()``, default 0) and at rest. Friction clutches that start
 with a capacity are locked: constraints ``theta_a = theta_b`` (or ``= 0`` to ground), eliminated
 on the null space ``T`` of the constraint rows; slipping ones, open synchronizers, drags and
 loads add no stiffness.
@@ -28,7 +29,7 @@ import numpy as np
 import scipy.linalg
 
 from .elements import NL_TYPES
-from .elements.base import LinearTerm
+from .elements.base import LinearTerm, twist_term
 from .elements.nl_dispatch import nl_torque
 from .kinematics import rigid_ratios
 from .schema import ModelDescription
@@ -64,11 +65,14 @@ def _nl_terms(c: object) -> list[LinearTerm]:
     h = 1e-7 * max(1.0, abs(d0))
     k = (nl_torque(c.KERNEL_ID, d0 + h, 0.0, 0.0, row, u)[0]
          - nl_torque(c.KERNEL_ID, d0 - h, 0.0, 0.0, row, u)[0]) / (2 * h)  # type: ignore[attr-defined] # fmt: skip
-    if not k > 0.0:  # a speed law (drag, tyre, engine map): no stiffness
+    hv = 1e-7
+    damping = (nl_torque(c.KERNEL_ID, d0, hv, 0.0, row, u)[0]
+               - nl_torque(c.KERNEL_ID, d0, -hv, 0.0, row, u)[0]) / (2 * hv)  # type: ignore[attr-defined] # fmt: skip
+    k = float(k) if k > 0.0 else 0.0  # a speed law (drag, tyre, engine map): no stiffness
+    damping = float(damping) if damping > 0.0 else 0.0  # d T / d omega_a at rest (smoothed friction: T_c / v_s)
+    if k == 0.0 and damping == 0.0:
         return []
-    from .elements.base import twist_term
-
-    return [twist_term(c.body_a, c.body_b, float(k))]  # type: ignore[attr-defined]
+    return [twist_term(c.body_a, c.body_b, k, damping)]  # type: ignore[attr-defined]
 
 
 def linear_terms(model: ModelDescription) -> list[tuple[str, LinearTerm]]:
