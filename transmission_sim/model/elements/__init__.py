@@ -15,6 +15,7 @@ from .drag import Drag
 from .dual_mass_flywheel import DualMassFlywheel
 from .engine_map import EngineMap
 from .friction_clutch import FrictionClutch
+from .friction_damper import FrictionDamper
 from .gear_mesh import GearMesh, StiffnessHarmonic
 from .idle_gear_drag import IdleGearDrag
 from .load_torque import LoadTorque
@@ -51,7 +52,8 @@ __all__ = [
 # Speed/angle couplings of the kernel's "nl" slot (docs/shifting_elements.md): each class has
 # TYPE, KERNEL_ID, body_a, body_b (may be "ground"), kernel_row(), and its torque law is one
 # branch of nl_dispatch.nl_torque. Add one class here and one branch there.
-NL_TYPES: tuple[type, ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag, SpeedController)
+NL_TYPES: tuple[type, ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag, SpeedController,
+                              FrictionDamper)  # fmt: skip
 
 Coupling = Union[
     Shaft,

@@ -15,6 +15,7 @@ from numba import njit
 
 from .dual_mass_flywheel import dual_mass_flywheel_torque
 from .engine_map import engine_map_torque
+from .friction_damper import friction_damper_torque
 from .idle_gear_drag import idle_gear_drag_torque
 from .speed_controller import speed_controller_torque
 from .vehicle import road_load_torque, tyre_torque
@@ -39,4 +40,6 @@ def nl_torque(kind, d, wa, wb, p, u):
         return tyre_torque(d, wa, wb, p, u)
     elif kind == 5:  # road_load
         return road_load_torque(d, wa, wb, p, u)
+    elif kind == 8:  # friction_damper
+        return friction_damper_torque(d, wa, wb, p, u)
     return math.nan, math.nan
