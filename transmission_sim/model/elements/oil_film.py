@@ -82,7 +82,7 @@ class OilFilm:
         return el
 
     def kernel_row(self) -> tuple[float, float, float]:
-        """(A, B, h_min) - the last three arguments of :func:`oil_film_force`."""
+        """(A, B, h_min) - the last three arguments of :func:`oil_film_force_loss`."""
         eta, length, r = self.dynamic_viscosity_pa_s, self.contact_length_m, self.curvature_radius_m
         a = 2.0 * length * eta * r * self.entrainment_speed_m_s  # 002 eq. 7, entrainment
         b = 3.0 * math.pi / math.sqrt(2.0) * length * eta * r**1.5  # 002 eq. 7, squeeze
