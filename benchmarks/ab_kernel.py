@@ -21,6 +21,9 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import machine_info  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 CASES = (("mt_rattle_3rd_overdrive", {"run.contact": "smoothed"}), ("dct_upshift_1_to_4", {}))
 STEPS_PER_BURST = 200
@@ -47,6 +50,8 @@ def main(argv: list[str] | None = None) -> int:
             base = importlib.import_module("ab_base.model")
             new = importlib.import_module("transmission_sim.model")
             rows = []
+            cpu = machine_info().get("cpu_model") or "unknown CPU"
+            print(f"CPU: {cpu}; absolute figures compare only within this run, the ratio is the result")
             for name, ov in CASES:
                 sims = {"base": _sim(base, name, ov), "new": _sim(new, name, ov)}
                 best = dict.fromkeys(sims, 0.0)
@@ -67,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], check=False)
     if a.json:
-        a.json.write_text(json.dumps({"rev": a.rev, "rows": rows}, indent=1) + "\n")
+        a.json.write_text(json.dumps({"rev": a.rev, "cpu": cpu, "rows": rows}, indent=1) + "\n")
     return 0
 
 

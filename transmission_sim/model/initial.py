@@ -49,8 +49,8 @@ from .elements import (
     ViscousLoad,
 )
 from .elements.clutch_damper import CD_H1, CD_H2, CD_K1, CD_K2, CD_PHI, CD_SIGMA, CD_SIGMA_V, clutch_damper_law, clutch_stage_region
-from .elements.gear_mesh import MESH_C, MESH_DAMP_ALWAYS, MESH_K, MESH_SIGMA, MESH_XB, backlash_region, mesh_law
-from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB, backlash_law
+from .elements.gear_mesh import MESH_C, MESH_DAMP_ALWAYS, MESH_K, MESH_SIGMA, MESH_XB, backlash_region, clearance_law
+from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB
 from .errors import ModelError
 from .kinematics import constrained_speeds
 from .signals import InitialState
@@ -106,7 +106,7 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
         bl_exact = int(cm.bl_exact[j])
 
         def torque_bl(d: float) -> float:
-            return backlash_law(d, 0.0, p_bl[BL_K], p_bl[BL_C], xb, p_bl[BL_SIGMA], p_bl[BL_DAMP_ALWAYS], bl_exact,
+            return clearance_law(d, 0.0, p_bl[BL_K], p_bl[BL_C], xb, p_bl[BL_SIGMA], p_bl[BL_DAMP_ALWAYS], bl_exact,
                                 backlash_region(d, xb))[0]  # 003 eq. 6 / 004 eq. 14 # fmt: skip
 
         return _invert(torque_bl, transmitted, max(xb, 1e-6) * 2)
@@ -139,7 +139,7 @@ def _deflection(c, cm: CompiledModel, transmitted: float) -> float:
         raise ModelError(cm.model.source_path, f"couplings[{jc}]", "zero-stiffness mesh cannot carry the mean torque")
 
     def force(d: float) -> float:
-        return mesh_law(d, 0.0, km, p_me[MESH_C], xb, p_me[MESH_SIGMA], p_me[MESH_DAMP_ALWAYS], me_exact,
+        return clearance_law(d, 0.0, km, p_me[MESH_C], xb, p_me[MESH_SIGMA], p_me[MESH_DAMP_ALWAYS], me_exact,
                         backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness # fmt: skip
 
     return _invert(force, transmitted, max(xb, 1e-6) * 2)

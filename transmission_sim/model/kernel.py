@@ -5,7 +5,7 @@ Pure functions over the flat arrays of :class:`~transmission_sim.model.compile.C
 no allocation inside the substep loop. Every array is read by name (``m.mesh_par``), every row
 column by its owner's constant (``MESH_K``, ``elements/gear_mesh.py``), every kind, phase and event
 by its name in ``codes.py``; each element family's torque and loss come from one law in its module
-(``shaft_law``, ``clutch_damper_law``, ``mesh_law``, ``backlash_law``, ``load_law``,
+(``shaft_law``, ``clutch_damper_law``, ``clearance_law`` (meshes, backlash, dogs), ``load_law``,
 ``viscous_law``, ``nl_torque``), called by the right-hand side and by :func:`coupling_outputs`.
 
 State ``y = [theta_0 .. theta_{n-1}, omega_0 .. omega_{n-1}]`` (rad, rad/s), model body order;
@@ -108,7 +108,7 @@ from .elements.gear_mesh import (
     MESH_RC,
     MESH_XB,
     backlash_region,
-    mesh_law,
+    clearance_law,
     mesh_stiffness,
 )
 from .elements.load_torque import LOAD_C, LOAD_TORQUE, load_law
@@ -129,7 +129,7 @@ from .elements.synchronizer import (
     SY_SIDE,
     SY_U,
 )
-from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB, backlash_law
+from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB
 
 __all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "refresh_modes", "rhs"]
 
@@ -172,9 +172,9 @@ def _clutch(clutch_par, j, d, dv, exact, stage, direction):
 
 @njit(cache=True, inline="always")
 def _backlash(bl_par, j, d, dd, exact, mode):
-    """backlash_law of row j (columns by name)."""
-    return backlash_law(d, dd, bl_par[j, BL_K], bl_par[j, BL_C], bl_par[j, BL_XB], bl_par[j, BL_SIGMA],
-                        bl_par[j, BL_DAMP_ALWAYS], exact, mode)  # fmt: skip
+    """clearance_law of backlash row j (columns by name)."""
+    return clearance_law(d, dd, bl_par[j, BL_K], bl_par[j, BL_C], bl_par[j, BL_XB], bl_par[j, BL_SIGMA],
+                         bl_par[j, BL_DAMP_ALWAYS], exact, mode)  # 003 eq. 6 in rotation # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -204,15 +204,15 @@ def _mesh_delta(y, n, mesh_body, mesh_par, j, full):
 @njit(cache=True, inline="always")
 def _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil, mesh_mode, j, full):
     """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), backlash and
-    damping (``gear_mesh.mesh_law``), with ``full`` the oil film (002 eq. 7-9)."""
+    damping (``gear_mesh.clearance_law``), with ``full`` the oil film (002 eq. 7-9)."""
     d, dd = _mesh_delta(y, n, mesh_body, mesh_par, j, full)
     i0 = mesh_harm_start[j]
     i1 = mesh_harm_start[j + 1]
     k = mesh_par[j, MESH_K]
     if i1 > i0:
         k = mesh_stiffness(y[mesh_body[j, BODY_A]], k, mesh_harm, i0, i1)  # 003 eq. 4
-    force, loss = mesh_law(d, dd, k, mesh_par[j, MESH_C], mesh_par[j, MESH_XB], mesh_par[j, MESH_SIGMA],
-                           mesh_par[j, MESH_DAMP_ALWAYS], mesh_exact[j], mesh_mode[j])  # 004 eq. 13 / 14 # fmt: skip
+    force, loss = clearance_law(d, dd, k, mesh_par[j, MESH_C], mesh_par[j, MESH_XB], mesh_par[j, MESH_SIGMA],
+                                mesh_par[j, MESH_DAMP_ALWAYS], mesh_exact[j], mesh_mode[j])  # 004 eq. 13 / 14 # fmt: skip
     if full and mesh_oil[j, OIL_ON] > 0.0:
         f_oil, l_oil = oil_film_force_loss(d, dd, mesh_par[j, MESH_XB], mesh_oil[j, OIL_A], mesh_oil[j, OIL_B],
                                            mesh_oil[j, OIL_HMIN])  # 002 eq. 7-9 # fmt: skip

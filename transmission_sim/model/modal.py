@@ -57,9 +57,9 @@ class Modes:
 
 
 def _nl_terms(c: object) -> list[LinearTerm]:
-    """Numerical tangent stiffness of an nl element's compiled law at its linearisation twist."""
-    row = np.zeros(max(len(c.kernel_row()), 1))  # type: ignore[attr-defined]
-    row[: len(c.kernel_row())] = c.kernel_row()  # type: ignore[attr-defined]
+    """Numerical tangent stiffness and damping of an nl element's compiled law at its linearisation
+    twist, at rest (central differences)."""
+    row = np.array(c.kernel_row() or (0.0,), dtype=np.float64)  # type: ignore[attr-defined]
     u = np.zeros(8)
     d0 = float(c.linear_twist_rad()) if hasattr(c, "linear_twist_rad") else 0.0
     h = 1e-7 * max(1.0, abs(d0))

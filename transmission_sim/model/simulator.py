@@ -31,7 +31,6 @@ from .codes import FRICTION_LOCKED, N_EVENT_COUNTS, U_TORQUE_REQUEST
 from .compile import CompiledModel
 from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
 from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
-from .elements.shaft import SHAFT_C, SHAFT_K
 from .elements.torsional_backlash import BL_C, BL_K
 from .modal import linear_terms
 from .errors import ModelError
@@ -264,15 +263,12 @@ class Simulator:
     # -- checks --------------------------------------------------------------------------------
     def _check_stability(self) -> None:
         """Warn when a linear rate of the model exceeds the RK4 stability limit at substep_s: the
-        packed rows (time-varying mesh stiffness at its peak, smoothed clutch friction, every dog
-        row) and every element's linear terms (``modal.linear_terms``)."""
+        packed rows where they exceed the linearisation (time-varying mesh stiffness at its peak and
+        mesh damping, stage 2 and smoothed friction of clutch dampers, every dog row, engaged or not)
+        and every element's linear terms (``modal.linear_terms``: shafts, drags, loads, nl laws)."""
         cm = self.cm
         inv = cm.inv_inertia
         rates = []
-        for j, (a, b) in enumerate(cm.shaft_body):
-            k, c = cm.shaft_par[j, SHAFT_K], cm.shaft_par[j, SHAFT_C]
-            w = inv[a] + inv[b]
-            rates += [np.sqrt(k * w), c * w]
         for j, (a, b) in enumerate(cm.clutch_body):
             p = cm.clutch_par[j]
             w = inv[a] + inv[b]

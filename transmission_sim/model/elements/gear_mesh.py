@@ -52,7 +52,7 @@ __all__ = [
     "HARM_PHASE",
     "MESH_WIDTH",
     "damping_weight",
-    "mesh_law",
+    "clearance_law",
     "pack_mesh",
     "GearMesh",
     "StiffnessHarmonic",
@@ -279,11 +279,12 @@ def damping_weight(hc, always):
 
 
 @njit(cache=True, _nrt=False)
-def mesh_law(d, dd, k, c, xb, sigma, always, exact, mode):
-    """(F, loss_w): mesh force (N, along the line of action) at delta ``d`` (m), rate ``dd`` (m/s)
-    and stiffness ``k`` (N/m), and the damping loss (W); ``c, xb, sigma, always`` = the MESH_C,
-    MESH_XB, MESH_SIGMA, MESH_DAMP_ALWAYS columns; ``exact``: 004 eq. 13 in contact ``mode``, else
-    eq. 14. Oil film not included (oil_film.py)."""
+def clearance_law(d, dd, k, c, xb, sigma, always, exact, mode):
+    """(F, loss_w) of an elastic contact with clearance: a gear mesh (N along the line of action, d in
+    m) or a torsional backlash / dog row (N m, d in rad from the gap centre). ``k`` stiffness, ``c``
+    damping, ``xb`` half clearance, ``sigma`` smoothing, ``always`` 1.0 for damping also in the gap
+    (the MESH_* / BL_* columns); ``exact``: 004 eq. 13 (003 eq. 6) in contact ``mode``, else eq. 14.
+    Oil film not included (oil_film.py)."""
     if exact:
         f, hc = backlash_exact(d, xb, mode)  # 004 eq. 13
     else:

@@ -26,13 +26,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Literal
 
-from numba import njit
-
 from ..fields import Fields
 from .base import LinearTerm, body_ref, packed, twist_term
-from .gear_mesh import backlash_exact, backlash_smoothed, damping_weight
 
-__all__ = ["BL_C", "BL_DAMP_ALWAYS", "BL_K", "BL_SIGMA", "BL_WIDTH", "BL_XB", "TorsionalBacklash", "backlash_law", "pack_backlash"]
+__all__ = ["BL_C", "BL_DAMP_ALWAYS", "BL_K", "BL_SIGMA", "BL_WIDTH", "BL_XB", "TorsionalBacklash", "pack_backlash"]
 
 # packed row (CompiledModel.bl_par columns), also the dog teeth of a synchronizer
 BL_K = 0               # contact stiffness (N m/rad)
@@ -94,16 +91,3 @@ class TorsionalBacklash:
         return pack_backlash(self.stiffness_nm_rad, self.damping_nms_rad, self.half_clearance_rad, self.sigma_rad,
                              self.damping == "always")
 
-
-@njit(cache=True, _nrt=False)
-def backlash_law(d, dd, k, c, xb, sigma, always, exact, mode):
-    """(T, loss_w): clearance torque (N m) at relative angle ``d`` from the gap centre (rad) and
-    rate ``dd`` (rad/s), and the damping loss (W); ``k, c, xb, sigma, always`` = the BL_* columns;
-    ``exact``: in contact ``mode``."""
-    if exact:
-        f, hc = backlash_exact(d, xb, mode)  # 003 eq. 6 in rotation
-    else:
-        f, hc = backlash_smoothed(d, xb, sigma)  # 004 eq. 14 in rotation
-    w = damping_weight(hc, always)
-    cdd = c * dd
-    return k * f + cdd * w, cdd * dd * w  # 003 eq. 1-3, clearance torque
