@@ -8,6 +8,11 @@ Usage: tools/ros_env.sh python benchmarks/ab_kernel.py [REV] [--bursts N] [--jso
 ``REV``'s ``transmission_sim`` is checked out into a temporary git worktree and imported as the
 package ``ab_base`` (``model/`` uses relative imports only). Cases: the seed 004 default scenario
 with smoothed contact (the plain RK4 path) and ``dct_upshift_1_to_4`` (event-located path).
+
+Limit: both kernels must not pass the same kind of named-tuple records. Against ``HEAD~1`` of
+the records layout (both trees with ``model/arrays.py``) the working tree measured 0.11 of its
+own speed in the same process (alone it runs at full speed): numba's dispatch mixes the two
+packages' record types. Such a ``REV`` is refused (exit 2); compare those in separate processes.
 """
 
 from __future__ import annotations
@@ -44,6 +49,10 @@ def main(argv: list[str] | None = None) -> int:
         wt = Path(tmp) / "wt"
         subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(wt), a.rev], check=True)
         try:
+            if (wt / "transmission_sim" / "model" / "arrays.py").exists():
+                print(f"ab_kernel: {a.rev} already has model/arrays.py: one process cannot hold both record "
+                      f"layouts (module docstring); compare in separate processes", file=sys.stderr)
+                return 2
             (Path(tmp) / "pkg").mkdir()
             (Path(tmp) / "pkg" / "ab_base").symlink_to(wt / "transmission_sim")
             sys.path.insert(0, str(Path(tmp) / "pkg"))
