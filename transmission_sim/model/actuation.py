@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from .codes import U_BRAKE, U_FIRST_CLUTCH, U_THROTTLE, U_TORQUE_REQUEST
-from .compile import CompiledModel, FrictionClutch
+from .compile import CompiledModel
 from .errors import ModelError
 from .signals import TcuInput
 
@@ -36,9 +36,8 @@ class Actuation:
         self.cm = cm
         self.u = np.zeros(cm.n_inputs)
         self.u[U_TORQUE_REQUEST] = math.nan
-        caps = {c.name: c.initial_capacity_nm for c in cm.model.couplings if isinstance(c, FrictionClutch)}
-        for i, name in enumerate(cm.clutch_inputs):
-            self.u[U_FIRST_CLUTCH + i] = caps[name]
+        for i, name in enumerate(cm.clutch_inputs):  # friction clutches commanded as "clutch"
+            self.u[U_FIRST_CLUTCH + i] = cm.model.coupling(name).initial_capacity_nm  # type: ignore[union-attr]
         self._sleeve0 = U_FIRST_CLUTCH + len(cm.clutch_inputs)
         self.u[self._sleeve0 : self._sleeve0 + len(cm.sleeve_names)] = cm.sleeve_initial_m
 

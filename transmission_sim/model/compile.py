@@ -1,8 +1,11 @@
 """Model description -> :class:`CompiledModel`: flat float64 / int64 arrays per element type.
 
-This is the one boundary between the dataclasses and the numba kernels (``kernel.py``). One row
-per element, model order within each family; each ``*_par`` row is built by the element module's
-``pack()`` and read through its column constants, so the layout has one owner:
+This is the one boundary between the dataclasses and the numba kernels (``kernel.py``).
+:func:`compile_model` is a loop over the couplings: each element's ``compile_into(rows)`` (its
+module, ``elements/base.Element``) appends its rows to :class:`Rows` and returns its family code
+and row. One row per element, model order within each family; each ``*_par`` row is built by the
+element module's ``pack()`` and read through its column constants, so the layout has one owner.
+Each row array is one field of :class:`CompiledModel` that names its dtype, width and family:
 
 ==========  ==================  ==========================================================
 family      ``*_body`` (int64)  ``*_par`` (float64) row
@@ -36,47 +39,23 @@ that family's arrays. :meth:`CompiledModel.kernel_args` hands the kernel these a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal
 
 import numpy as np
 
-from .arrays import CouplingMap, ModelArrays
 from . import codes
+from .arrays import CouplingMap, ModelArrays
+from .elements import GROUND
 from .elements.base import NL_WIDTH
-from .elements import (
-    GROUND,
-    NL_TYPES,
-    ClutchDamper,
-    Drag,
-    FrictionClutch,
-    GearMesh,
-    LoadTorque,
-    PlanetarySet,
-    RelativeDrag,
-    Shaft,
-    Synchronizer,
-    TorsionalBacklash,
-    ViscousLoad,
-)
 from .elements.clutch_damper import CD_WIDTH
-from .elements.friction_clutch import FC_WIDTH, pack_friction
-from .elements.gear_mesh import MESH_RB, MESH_WIDTH, MESH_XB, pack_mesh
+from .elements.friction_clutch import FC_WIDTH
+from .elements.gear_mesh import MESH_RB, MESH_WIDTH, MESH_XB
 from .elements.load_torque import LOAD_WIDTH
-from .elements.oil_film import OIL_WIDTH, pack_oil
-from .elements.planetary_set import PL_COUNT, PL_FIRST
+from .elements.oil_film import OIL_WIDTH
 from .elements.shaft import SHAFT_WIDTH
-from .elements.synchronizer import (
-    SY_BACKLASH_ROW,
-    SY_FRICTION_ROW,
-    SY_GEAR,
-    SY_INT_WIDTH,
-    SY_SHAFT,
-    SY_SIDE,
-    SY_U,
-    SY_WIDTH,
-)
-from .elements.torsional_backlash import BL_WIDTH, pack_backlash
+from .elements.synchronizer import SY_INT_WIDTH, SY_WIDTH
+from .elements.torsional_backlash import BL_WIDTH
 from .errors import ModelError
 from .kinematics import rigid_ratios
 from .schema import ModelDescription
@@ -84,16 +63,21 @@ from .schema import ModelDescription
 __all__ = [
     "NL_WIDTH",
     "CompiledModel",
+    "Rows",
     "compile_model",
 ]
-
-_NL_CLASSES = tuple(NL_TYPES)
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
     a = np.ascontiguousarray(a)
     a.setflags(write=False)
     return a
+
+
+def _rows(dtype: type, width: int = 0, family: str = "") -> Any:
+    """A row array of :class:`CompiledModel` filled by :class:`Rows`: (n,) for ``width`` 0, else
+    (n, width); arrays of one ``family`` have one row per element of it (checked)."""
+    return field(metadata={"dtype": dtype, "width": width, "family": family})
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,49 +88,50 @@ class CompiledModel:
     body_names: tuple[str, ...]
     coupling_names: tuple[str, ...]
     coupling_types: tuple[str, ...]
-    mesh_names: tuple[str, ...]
     inertia_kg_m2: np.ndarray
     inv_inertia: np.ndarray
     rigid_ratio: np.ndarray
     rigid_group: np.ndarray
-    shaft_body: np.ndarray
-    shaft_par: np.ndarray
-    clutch_body: np.ndarray
-    clutch_par: np.ndarray
-    clutch_exact: np.ndarray
-    mesh_body: np.ndarray
-    mesh_par: np.ndarray
-    mesh_exact: np.ndarray
-    mesh_harm: np.ndarray
-    mesh_harm_start: np.ndarray
-    drag_body: np.ndarray
-    drag_par: np.ndarray
-    reldrag_body: np.ndarray
-    reldrag_par: np.ndarray
-    load_body: np.ndarray
-    load_par: np.ndarray
-    nl_kind: np.ndarray
-    nl_body: np.ndarray
-    nl_par: np.ndarray
-    bl_body: np.ndarray
-    bl_par: np.ndarray
-    bl_exact: np.ndarray
-    bl_sync: np.ndarray
-    fc_body: np.ndarray
-    fc_par: np.ndarray
-    fc_src: np.ndarray
-    fc_sync: np.ndarray
-    sy_int: np.ndarray
-    sy_par: np.ndarray
-    mesh_oil: np.ndarray
-    pl_range: np.ndarray
-    coupling_kind: np.ndarray
-    coupling_local: np.ndarray
     clutch_inputs: tuple[str, ...]
     sleeve_names: tuple[str, ...]
     sleeve_travel_m: np.ndarray
     sleeve_initial_m: np.ndarray
-    mesh_angles_rad: np.ndarray
+    # the rows the elements' compile_into() write (Rows.add), one array per name
+    mesh_names: tuple[str, ...] = _rows(str, family="mesh")
+    shaft_body: np.ndarray = _rows(np.int64, 2, "shaft")
+    shaft_par: np.ndarray = _rows(np.float64, SHAFT_WIDTH, "shaft")
+    clutch_body: np.ndarray = _rows(np.int64, 2, "clutch")
+    clutch_par: np.ndarray = _rows(np.float64, CD_WIDTH, "clutch")
+    clutch_exact: np.ndarray = _rows(np.int64, 0, "clutch")
+    mesh_body: np.ndarray = _rows(np.int64, 3, "mesh")
+    mesh_par: np.ndarray = _rows(np.float64, MESH_WIDTH, "mesh")
+    mesh_exact: np.ndarray = _rows(np.int64, 0, "mesh")
+    mesh_oil: np.ndarray = _rows(np.float64, OIL_WIDTH, "mesh")
+    mesh_angles_rad: np.ndarray = _rows(np.float64, 2, "mesh")
+    mesh_harm: np.ndarray = _rows(np.float64, 3)
+    mesh_harm_start: np.ndarray = _rows(np.int64)
+    drag_body: np.ndarray = _rows(np.int64, 0, "drag")
+    drag_par: np.ndarray = _rows(np.float64, 0, "drag")
+    reldrag_body: np.ndarray = _rows(np.int64, 2, "reldrag")
+    reldrag_par: np.ndarray = _rows(np.float64, 0, "reldrag")
+    load_body: np.ndarray = _rows(np.int64, 0, "load")
+    load_par: np.ndarray = _rows(np.float64, LOAD_WIDTH, "load")
+    nl_kind: np.ndarray = _rows(np.int64, 0, "nl")
+    nl_body: np.ndarray = _rows(np.int64, 2, "nl")
+    nl_par: np.ndarray = _rows(np.float64, NL_WIDTH, "nl")
+    bl_body: np.ndarray = _rows(np.int64, 2, "bl")
+    bl_par: np.ndarray = _rows(np.float64, BL_WIDTH, "bl")
+    bl_exact: np.ndarray = _rows(np.int64, 0, "bl")
+    bl_sync: np.ndarray = _rows(np.int64, 0, "bl")
+    fc_body: np.ndarray = _rows(np.int64, 2, "fc")
+    fc_par: np.ndarray = _rows(np.float64, FC_WIDTH, "fc")
+    fc_src: np.ndarray = _rows(np.int64, 0, "fc")
+    fc_sync: np.ndarray = _rows(np.int64, 0, "fc")
+    sy_int: np.ndarray = _rows(np.int64, SY_INT_WIDTH, "sy")
+    sy_par: np.ndarray = _rows(np.float64, SY_WIDTH, "sy")
+    pl_range: np.ndarray = _rows(np.int64, 2, "pl")
+    coupling_kind: np.ndarray = _rows(np.int64, 0, "coupling")
+    coupling_local: np.ndarray = _rows(np.int64, 0, "coupling")
 
     @property
     def n_bodies(self) -> int:
@@ -195,12 +180,99 @@ class CompiledModel:
         return CouplingMap(**{name: getattr(self, name) for name in CouplingMap._fields})
 
 
+class Rows:
+    """The growing row lists of one compile (what an element's ``compile_into()`` writes to).
+
+    ``add(name=value, ...)`` appends one row to each named array of :class:`CompiledModel` and
+    returns the row index; ``body(name)`` is a body's state index (-1 for ``ground``). ``contact``
+    and ``sigma_1_m`` are the run's overrides (None: each element's own)."""
+
+    def __init__(self, model: ModelDescription, contact: str | None, sigma_1_m: float | None) -> None:
+        self.model = model
+        self.contact = contact
+        self.sigma_1_m = sigma_1_m
+        self._body = {n: i for i, n in enumerate(model.body_names)}
+        self._body[GROUND] = -1
+        self._inertia = [b.inertia_kg_m2 for b in model.bodies]
+        self._lists: dict[str, list[Any]] = {f.name: [] for f in fields(CompiledModel) if "family" in f.metadata}
+        self._lists["mesh_harm_start"].append(0)
+        self.clutch_inputs: list[str] = []
+        self.sleeves: dict[str, list[float]] = {}  # name -> [travel_m, initial_position_m]
+        self._sides: dict[tuple[str, int], str] = {}
+        self.index = 0  # the coupling being compiled (error keys)
+
+    def body(self, name: str) -> int:
+        return self._body[name]
+
+    def inertia(self, index: int) -> float:
+        return self._inertia[index]
+
+    def count(self, name: str) -> int:
+        """Rows in array ``name`` so far (the index the next ``add`` of it gets)."""
+        return len(self._lists[name])
+
+    def add(self, **rows: Any) -> int:
+        first = next(iter(rows))
+        j = len(self._lists[first])
+        for name, value in rows.items():
+            self._lists[name].append(value)
+        return j
+
+    def extend(self, **rows: Any) -> None:
+        for name, values in rows.items():
+            self._lists[name].extend(values)
+
+    def error(self, key: str, what: str) -> ModelError:
+        return ModelError(self.model.source_path, f"couplings[{self.index}].{key}", what)
+
+    def add_clutch_input(self, name: str) -> None:
+        self.clutch_inputs.append(name)
+
+    def clutch_input(self, name: str) -> int:
+        """Index of clutch ``name``'s capacity in the actuator vector u (actuation.py)."""
+        return codes.U_FIRST_CLUTCH + self.clutch_inputs.index(name)
+
+    def add_sleeve(self, sleeve: str, side: int, travel_m: float, initial_m: float, owner: str) -> None:
+        other = self._sides.setdefault((sleeve, side), owner)
+        if other != owner:
+            raise self.error("side", f"sleeve {sleeve!r} side {side:+d} is already used by synchronizer {other!r}")
+        if sleeve not in self.sleeves:
+            self.sleeves[sleeve] = [travel_m, initial_m]
+            return
+        s = self.sleeves[sleeve]
+        s[0] = min(s[0], travel_m)
+        if s[1] != initial_m:
+            raise self.error("initial_position_m", f"sleeve {sleeve!r}: differs from the other synchronizer on this sleeve")
+
+    def sleeve_input(self, sleeve: str) -> int:
+        """Index of sleeve ``sleeve``'s position in u (after every clutch input)."""
+        return codes.U_FIRST_CLUTCH + len(self.clutch_inputs) + list(self.sleeves).index(sleeve)
+
+    def arrays(self) -> dict[str, Any]:
+        """Every row array, typed and shaped per its :class:`CompiledModel` field, read-only."""
+        out: dict[str, Any] = {}
+        length: dict[str, tuple[str, int]] = {}
+        for f in fields(CompiledModel):
+            if "family" not in f.metadata:
+                continue
+            rows, family = self._lists[f.name], f.metadata["family"]
+            if family and length.setdefault(family, (f.name, len(rows)))[1] != len(rows):  # pragma: no cover
+                raise AssertionError(f"{f.name}: {len(rows)} rows, {length[family][0]}: {length[family][1]}")
+            if f.metadata["dtype"] is str:
+                out[f.name] = tuple(rows)
+                continue
+            shape = (len(rows), f.metadata["width"]) if f.metadata["width"] else (len(rows),)
+            out[f.name] = _ro(np.array(rows, dtype=f.metadata["dtype"]).reshape(shape))
+        return out
+
+
 def compile_model(
     model: ModelDescription,
     contact: Literal["exact", "smoothed"] | None = None,
     sigma_1_m: float | None = None,
 ) -> CompiledModel:
-    """Flatten ``model`` into arrays.
+    """Flatten ``model`` into arrays: each coupling's ``compile_into()`` (its element module)
+    writes its rows; ``declare_inputs()`` runs first for the actuator layout.
 
     Args:
         model: validated description.
@@ -212,213 +284,28 @@ def compile_model(
         raise ModelError(model.source_path, "contact", f"unknown contact form {contact!r} (choices: exact, smoothed)")
     if sigma_1_m is not None and not sigma_1_m > 0:
         raise ModelError(model.source_path, "sigma_1_m", f"must be > 0, got {sigma_1_m!r}")
-    names = model.body_names
-    idx = {n: i for i, n in enumerate(names)}
-    idx[GROUND] = -1
+    rows = Rows(model, contact, sigma_1_m)
+    for i, c in enumerate(model.couplings):
+        rows.index = i
+        c.declare_inputs(rows)
+    for i, c in enumerate(model.couplings):
+        rows.index = i
+        kind, local = c.compile_into(rows)
+        rows.add(coupling_kind=kind, coupling_local=local)
     inertia = np.array([b.inertia_kg_m2 for b in model.bodies], dtype=np.float64)
-    shaft_b, shaft_p, cl_b, cl_p, cl_x = [], [], [], [], []
-    me_b, me_p, me_x, harm, harm_start, me_oil, me_ang = [], [], [], [], [0], [], []
-    dr_b, dr_p, rd_b, rd_p, ld_b, ld_p = [], [], [], [], [], []
-    nl_k, nl_b, nl_p = [], [], []
-    bl_b, bl_p, bl_x, bl_s = [], [], [], []
-    fc_b, fc_p, fc_s, fc_y = [], [], [], []
-    sy_i, sy_p, pl_r = [], [], []
-    kinds, local, mesh_names = [], [], []
-    clutch_inputs = [c.name for c in model.couplings if isinstance(c, FrictionClutch) and c.command == "clutch"]
-    sleeves: list[str] = []
-    sleeve_travel: list[float] = []
-    sleeve_init: list[float] = []
-    for i, c in enumerate(model.couplings):
-        if isinstance(c, Synchronizer):
-            if c.sleeve not in sleeves:
-                sleeves.append(c.sleeve)
-                sleeve_travel.append(c.travel_m)
-                sleeve_init.append(c.initial_position_m)
-            else:
-                s = sleeves.index(c.sleeve)
-                sleeve_travel[s] = min(sleeve_travel[s], c.travel_m)
-                if sleeve_init[s] != c.initial_position_m:
-                    raise ModelError(
-                        model.source_path,
-                        f"couplings[{i}].initial_position_m",
-                        f"sleeve {c.sleeve!r}: differs from the other synchronizer on this sleeve",
-                    )
-    sides: dict[tuple[str, int], str] = {}
-    for i, c in enumerate(model.couplings):
-        if isinstance(c, Synchronizer):
-            other = sides.setdefault((c.sleeve, c.side), c.name)
-            if other != c.name:
-                raise ModelError(
-                    model.source_path,
-                    f"couplings[{i}].side",
-                    f"sleeve {c.sleeve!r} side {c.side:+d} is already used by synchronizer {other!r}",
-                )
-
-    def add_mesh(name, bodies, row, exact, harmonics, teeth_a, angles, oil):
-        me_b.append(bodies)
-        me_p.append(row)
-        me_x.append(1 if exact else 0)
-        for h in harmonics:
-            harm.append((h.order * float(teeth_a or 0), h.amplitude_n_m, h.phase_rad))
-        harm_start.append(len(harm))
-        me_oil.append(oil)
-        me_ang.append(angles)
-        mesh_names.append(name)
-
-    no_oil = pack_oil(None)
-
-    for c in model.couplings:
-        if isinstance(c, Shaft):
-            kinds.append(codes.KIND_SHAFT)
-            local.append(len(shaft_b))
-            shaft_b.append((idx[c.body_a], idx[c.body_b]))
-            shaft_p.append(c.pack())
-        elif isinstance(c, ClutchDamper):
-            kinds.append(codes.KIND_CLUTCH)
-            local.append(len(cl_b))
-            cl_b.append((idx[c.body_a], idx[c.body_b]))
-            cl_p.append(c.pack())
-            cl_x.append(1 if (contact or c.form) == "exact" else 0)
-        elif isinstance(c, GearMesh):
-            kinds.append(codes.KIND_MESH)
-            local.append(len(me_b))
-            a, b = idx[c.body_a], idx[c.body_b]
-            row = pack_mesh(
-                c.base_radius_a_m, c.base_radius_b_m, c.stiffness_n_m, c.damping_coefficient_ns_m(inertia[a], inertia[b]),
-                c.half_backlash_m, sigma_1_m if sigma_1_m is not None else c.sigma_1_m,
-                damping_always=c.damping == "always",
-            )  # fmt: skip
-            add_mesh(c.name, (a, b, -1), row, (contact or c.contact) == "exact", c.stiffness_harmonics, c.teeth_a,
-                     (c.pressure_angle_rad, c.helix_angle_rad), pack_oil(c.oil_film))  # fmt: skip
-        elif isinstance(c, PlanetarySet):
-            kinds.append(codes.KIND_PLANETARY)
-            local.append(len(pl_r))
-            span = {PL_FIRST: len(me_b), PL_COUNT: 2 * len(c.planets)}
-            pl_r.append(tuple(span[q] for q in range(len(span))))
-            for name, a, b, cc, ca, cb, ccc in c.mesh_coefficients():
-                row = pack_mesh(ca, -cb, c.stiffness_n_m, c.damping_ns_m, c.half_backlash_m,
-                                sigma_1_m if sigma_1_m is not None else 1.0e10, r_c_m=ccc)  # fmt: skip
-                add_mesh(name, (idx[a], idx[b], idx[cc]), row, (contact or "exact") == "exact", (), None, (0.0, 0.0),
-                         no_oil)  # fmt: skip
-        elif isinstance(c, Drag):
-            kinds.append(codes.KIND_DRAG)
-            local.append(len(dr_b))
-            dr_b.append(idx[c.body])
-            dr_p.append(c.coefficient_nms_rad)
-        elif isinstance(c, RelativeDrag):
-            kinds.append(codes.KIND_RELDRAG)
-            local.append(len(rd_b))
-            rd_b.append((idx[c.body_a], idx[c.body_b]))
-            rd_p.append(c.coefficient_nms_rad)
-        elif isinstance(c, LoadTorque):
-            kinds.append(codes.KIND_LOAD)
-            local.append(len(ld_b))
-            ld_b.append(idx[c.body])
-            ld_p.append(c.pack())
-        elif isinstance(c, ViscousLoad):
-            kinds.append(codes.KIND_LOAD)
-            local.append(len(ld_b))
-            ld_b.append(idx[c.body])
-            ld_p.append(c.pack())
-        elif isinstance(c, TorsionalBacklash):
-            kinds.append(codes.KIND_BACKLASH)
-            local.append(len(bl_b))
-            bl_b.append((idx[c.body_a], idx[c.body_b]))
-            bl_p.append(c.pack())
-            bl_x.append(1 if (contact or c.contact) == "exact" else 0)
-            bl_s.append(-1)
-        elif isinstance(c, FrictionClutch):
-            kinds.append(codes.KIND_FRICTION)
-            local.append(len(fc_b))
-            fc_b.append((idx[c.body_a], idx[c.body_b]))
-            fc_p.append(pack_friction(c.kiss_point_offset_nm, c.torque_per_pressure_nm_pa, c.initial_capacity_nm))
-            fc_s.append(codes.U_BRAKE if c.command == "brake_pressure" else codes.U_FIRST_CLUTCH + clutch_inputs.index(c.name))
-            fc_y.append(-1)
-        elif isinstance(c, Synchronizer):
-            kinds.append(codes.KIND_SYNC)
-            k = len(sy_i)
-            local.append(k)
-            g, sh = idx[c.gear], idx[c.shaft]
-            wiring = {SY_GEAR: g, SY_SHAFT: sh, SY_U: codes.U_FIRST_CLUTCH + len(clutch_inputs) + sleeves.index(c.sleeve),
-                      SY_SIDE: c.side, SY_FRICTION_ROW: len(fc_b), SY_BACKLASH_ROW: len(bl_b)}  # fmt: skip
-            sy_i.append(tuple(wiring[q] for q in range(SY_INT_WIDTH)))
-            sy_p.append(c.pack())
-            fc_b.append((g, sh))
-            fc_p.append(pack_friction(0.0, 0.0, 0.0))
-            fc_s.append(-1)
-            fc_y.append(k)
-            bl_b.append((g, sh))
-            bl_p.append(pack_backlash(c.dog_stiffness_nm_rad, c.dog_damping_nms_rad, c.dog_half_clearance_rad, 1.0e6))
-            bl_x.append(1)
-            bl_s.append(k)
-        elif isinstance(c, _NL_CLASSES):
-            kinds.append(codes.KIND_NL)
-            local.append(len(nl_k))
-            row = tuple(float(x) for x in c.kernel_row())
-            if len(row) > NL_WIDTH:  # pragma: no cover - element modules keep within NL_WIDTH
-                raise ModelError(model.source_path, c.name, f"kernel_row() has {len(row)} > {NL_WIDTH} values")
-            nl_k.append(int(c.KERNEL_ID))
-            nl_b.append((idx[c.body_a], idx[c.body_b]))
-            nl_p.append(row + (0.0,) * (NL_WIDTH - len(row)))
-        else:  # pragma: no cover - schema only builds the types above
-            raise TypeError(f"no compiler for {type(c).__name__}")
-
-    def f2(rows: list, cols: int) -> np.ndarray:
-        return _ro(np.array(rows, dtype=np.float64).reshape(len(rows), cols))
-
-    def i2(rows: list, cols: int) -> np.ndarray:
-        return _ro(np.array(rows, dtype=np.int64).reshape(len(rows), cols))
-
-    def i1(rows: list) -> np.ndarray:
-        return _ro(np.array(rows, dtype=np.int64).reshape(len(rows)))
-
     ratios, group = rigid_ratios(model)
     return CompiledModel(
         model=model,
-        body_names=names,
+        body_names=model.body_names,
         coupling_names=model.coupling_names,
         coupling_types=tuple(type(c).TYPE for c in model.couplings),
-        mesh_names=tuple(mesh_names),
         inertia_kg_m2=_ro(inertia),
         inv_inertia=_ro(1.0 / inertia),
         rigid_ratio=_ro(ratios),
         rigid_group=_ro(group),
-        shaft_body=i2(shaft_b, 2),
-        shaft_par=f2(shaft_p, SHAFT_WIDTH),
-        clutch_body=i2(cl_b, 2),
-        clutch_par=f2(cl_p, CD_WIDTH),
-        clutch_exact=i1(cl_x),
-        mesh_body=i2(me_b, 3),
-        mesh_par=f2(me_p, MESH_WIDTH),
-        mesh_exact=i1(me_x),
-        mesh_harm=f2(harm, 3),
-        mesh_harm_start=i1(harm_start),
-        drag_body=i1(dr_b),
-        drag_par=_ro(np.array(dr_p, dtype=np.float64).reshape(len(dr_p))),
-        reldrag_body=i2(rd_b, 2),
-        reldrag_par=_ro(np.array(rd_p, dtype=np.float64).reshape(len(rd_p))),
-        load_body=i1(ld_b),
-        load_par=f2(ld_p, LOAD_WIDTH),
-        nl_kind=i1(nl_k),
-        nl_body=i2(nl_b, 2),
-        nl_par=f2(nl_p, NL_WIDTH),
-        bl_body=i2(bl_b, 2),
-        bl_par=f2(bl_p, BL_WIDTH),
-        bl_exact=i1(bl_x),
-        bl_sync=i1(bl_s),
-        fc_body=i2(fc_b, 2),
-        fc_par=f2(fc_p, FC_WIDTH),
-        fc_src=i1(fc_s),
-        fc_sync=i1(fc_y),
-        sy_int=i2(sy_i, SY_INT_WIDTH),
-        sy_par=f2(sy_p, SY_WIDTH),
-        mesh_oil=f2(me_oil, OIL_WIDTH),
-        pl_range=i2(pl_r, 2),
-        coupling_kind=i1(kinds),
-        coupling_local=i1(local),
-        clutch_inputs=tuple(clutch_inputs),
-        sleeve_names=tuple(sleeves),
-        sleeve_travel_m=_ro(np.array(sleeve_travel, dtype=np.float64)),
-        sleeve_initial_m=_ro(np.array(sleeve_init, dtype=np.float64)),
-        mesh_angles_rad=f2(me_ang, 2),
+        clutch_inputs=tuple(rows.clutch_inputs),
+        sleeve_names=tuple(rows.sleeves),
+        sleeve_travel_m=_ro(np.array([s[0] for s in rows.sleeves.values()], dtype=np.float64)),
+        sleeve_initial_m=_ro(np.array([s[1] for s in rows.sleeves.values()], dtype=np.float64)),
+        **rows.arrays(),
     )

@@ -19,17 +19,7 @@ from collections import deque
 
 import numpy as np
 
-from .elements import (
-    GROUND,
-    NL_TYPES,
-    ClutchDamper,
-    FrictionClutch,
-    GearMesh,
-    PlanetarySet,
-    Shaft,
-    Synchronizer,
-    TorsionalBacklash,
-)
+from .elements import GROUND
 from .errors import ModelError
 from .schema import ModelDescription
 
@@ -54,12 +44,10 @@ def rigid_ratios(model: ModelDescription, reference: str | None = None) -> tuple
     n = len(names)
     adj: list[list[tuple[int, float, int]]] = [[] for _ in range(n)]
     for ci, c in enumerate(model.couplings):
-        if isinstance(c, (Shaft, ClutchDamper, TorsionalBacklash)):
-            a, b, r = names.index(c.body_a), names.index(c.body_b), 1.0
-        elif isinstance(c, GearMesh):
-            a, b, r = names.index(c.body_a), names.index(c.body_b), c.base_radius_a_m / c.base_radius_b_m
-        else:
+        edge = c.ratio_edge()
+        if edge is None:
             continue
+        a, b, r = names.index(edge[0]), names.index(edge[1]), edge[2]
         adj[a].append((b, r, ci))  # ratio_b = ratio_a * r
         adj[b].append((a, 1.0 / r, ci))
     ratios = np.full(n, np.nan)
@@ -122,19 +110,8 @@ def constrained_speeds(
             rows.append(g)
 
     for c in model.couplings:
-        if isinstance(c, (Shaft, ClutchDamper, TorsionalBacklash)) or (
-            isinstance(c, tuple(NL_TYPES)) and getattr(c, "RIGID", False)
-        ):
-            tie([(c.body_a, 1.0), (c.body_b, -1.0)])
-        elif isinstance(c, GearMesh):
-            tie([(c.body_a, c.base_radius_a_m), (c.body_b, -c.base_radius_b_m)])
-        elif isinstance(c, PlanetarySet):
-            for _, a, b, cc, ca, cb, ccc in c.mesh_coefficients():
-                tie([(a, ca), (b, cb), (cc, ccc)])
-        elif isinstance(c, FrictionClutch) and c.initial_capacity_nm > 0.0:
-            tie([(c.body_a, 1.0), (c.body_b, -1.0)])
-        elif isinstance(c, Synchronizer) and c.side * c.initial_position_m >= c.dog_position_m:
-            tie([(c.gear, 1.0), (c.shaft, -1.0)])
+        for t in c.speed_ties():
+            tie(list(t))
     given = {engine_body: speed_rad_s, **(pinned or {})}
     rhs = [0.0] * len(rows)
     scale = max(1.0, max((float(np.abs(r).max()) for r in rows), default=1.0))

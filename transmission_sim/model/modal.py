@@ -28,9 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .elements import NL_TYPES
-from .elements.base import LinearTerm, twist_term
-from .elements.nl_dispatch import nl_torque
+from .elements.base import LinearTerm
 from .kinematics import rigid_ratios
 from .schema import ModelDescription
 
@@ -56,31 +54,11 @@ class Modes:
     rigid_shapes: np.ndarray
 
 
-def _nl_terms(c: object) -> list[LinearTerm]:
-    """Numerical tangent stiffness and damping of an nl element's compiled law at its linearisation
-    twist, at rest (central differences)."""
-    row = np.array(c.kernel_row() or (0.0,), dtype=np.float64)  # type: ignore[attr-defined]
-    u = np.zeros(8)
-    d0 = float(c.linear_twist_rad()) if hasattr(c, "linear_twist_rad") else 0.0
-    h = 1e-7 * max(1.0, abs(d0))
-    k = (nl_torque(c.KERNEL_ID, d0 + h, 0.0, 0.0, row, u)[0]
-         - nl_torque(c.KERNEL_ID, d0 - h, 0.0, 0.0, row, u)[0]) / (2 * h)  # type: ignore[attr-defined] # fmt: skip
-    hv = 1e-7
-    damping = (nl_torque(c.KERNEL_ID, d0, hv, 0.0, row, u)[0]
-               - nl_torque(c.KERNEL_ID, d0, -hv, 0.0, row, u)[0]) / (2 * hv)  # type: ignore[attr-defined] # fmt: skip
-    k = float(k) if k > 0.0 else 0.0  # a speed law (drag, tyre, engine map): no stiffness
-    damping = float(damping) if damping > 0.0 else 0.0  # d T / d omega_a at rest (smoothed friction: T_c / v_s)
-    if k == 0.0 and damping == 0.0:
-        return []
-    return [twist_term(c.body_a, c.body_b, k, damping)]  # type: ignore[attr-defined]
-
-
 def linear_terms(model: ModelDescription) -> list[tuple[str, LinearTerm]]:
     """(coupling name, term) of every coupling's linearisation at the modal operating point."""
     out: list[tuple[str, LinearTerm]] = []
     for c in model.couplings:
-        terms = _nl_terms(c) if isinstance(c, NL_TYPES) else c.linear_terms()
-        out += [(c.name, t) for t in terms]
+        out += [(c.name, t) for t in c.linear_terms()]
     return out
 
 
@@ -89,7 +67,7 @@ def rigid_ties(model: ModelDescription) -> np.ndarray:
     names = model.body_names
     rows = []
     for c in model.couplings:
-        for tie in getattr(c, "rigid_ties", lambda: [])():
+        for tie in c.rigid_ties():
             g = np.zeros(len(names))
             for body, coef in tie:
                 g[names.index(body)] += coef

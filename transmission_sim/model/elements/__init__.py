@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Union
 
-from .base import GROUND
+from .base import GROUND, Element, NlElement
 from .body import Body
 from .clutch_damper import ClutchDamper
 from .drag import Drag
@@ -30,6 +30,7 @@ from .viscous_load import ViscousLoad
 from .wet_clutch_drag import WetClutchDrag
 
 __all__ = [
+    "COUPLING_TYPES",
     "ELEMENT_TYPES",
     "GROUND",
     "NL_TYPES",
@@ -37,9 +38,11 @@ __all__ = [
     "ClutchDamper",
     "Coupling",
     "Drag",
+    "Element",
     "FrictionClutch",
     "GearMesh",
     "LoadTorque",
+    "NlElement",
     "PlanetarySet",
     "RelativeDrag",
     "Shaft",
@@ -49,11 +52,12 @@ __all__ = [
     "ViscousLoad",
 ]
 
-# Speed/angle couplings of the kernel's "nl" slot (docs/shifting_elements.md): each class has
-# TYPE, KERNEL_ID, body_a, body_b (may be "ground"), kernel_row(), and its torque law is one
-# branch of nl_dispatch.nl_torque. Add one class here and one branch there.
-NL_TYPES: tuple[type, ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag, SpeedController,
-                              FrictionDamper)  # fmt: skip
+# The registry. Every coupling type's class subclasses base.Element; compile, modes, initial state,
+# kinematics and the stability estimate iterate model.couplings and call its hooks.
+# Speed/angle couplings of the kernel's "nl" slot (base.NlElement, docs/shifting_elements.md):
+# registering one is its line here; nl_dispatch builds the kernel dispatch from this tuple.
+NL_TYPES: tuple[type[NlElement], ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag,
+                                         SpeedController, FrictionDamper)  # fmt: skip
 
 Coupling = Union[
     Shaft,
@@ -67,22 +71,21 @@ Coupling = Union[
     Synchronizer,
     TorsionalBacklash,
     PlanetarySet,
+    NlElement,
 ]
 
-ELEMENT_TYPES: dict[str, type] = {
-    cls.TYPE: cls
-    for cls in (
-        ClutchDamper,
-        Shaft,
-        GearMesh,
-        Drag,
-        RelativeDrag,
-        LoadTorque,
-        ViscousLoad,
-        FrictionClutch,
-        Synchronizer,
-        TorsionalBacklash,
-        PlanetarySet,
-        *NL_TYPES,
-    )
-}
+COUPLING_TYPES: tuple[type[Element], ...] = (ClutchDamper, Shaft, GearMesh, Drag, RelativeDrag, LoadTorque, ViscousLoad,
+                                             FrictionClutch, Synchronizer, TorsionalBacklash, PlanetarySet, *NL_TYPES)  # fmt: skip
+
+ELEMENT_TYPES: dict[str, type[Element]] = {cls.TYPE: cls for cls in COUPLING_TYPES}
+
+
+def _check_registry() -> None:
+    ids = [cls.KERNEL_ID for cls in NL_TYPES]
+    if len(set(ids)) != len(ids):  # pragma: no cover - a registration mistake, caught at import
+        raise ImportError(f"nl element KERNEL_IDs are not unique: {dict(zip((c.TYPE for c in NL_TYPES), ids))}")
+    if len(ELEMENT_TYPES) != len(COUPLING_TYPES):  # pragma: no cover
+        raise ImportError("two coupling types share one YAML type name")
+
+
+_check_registry()

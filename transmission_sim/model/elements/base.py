@@ -10,13 +10,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
+import numpy as np
 from numba import njit
 
 from ..fields import Fields
 
-__all__ = ["GROUND", "NL_WIDTH", "LinearTerm", "body_or_ground", "body_ref", "packed", "twist_term", "xi"]
+__all__ = ["GROUND", "NL_WIDTH", "Element", "LinearTerm", "NlElement", "Tie", "TwistElement", "body_or_ground",
+           "body_ref", "invert_monotone", "packed", "tie_pair", "twist_term", "xi"]
 
 NL_WIDTH = 64  # columns of CompiledModel.nl_par: the longest kernel_row() an nl element may have
 GROUND = "ground"  # reserved body name: the housing (angle and speed 0); never declared under bodies:
@@ -69,3 +73,151 @@ class LinearTerm:
 def twist_term(body_a: str, body_b: str, stiffness: float, damping: float = 0.0) -> LinearTerm:
     """The term of a torsional element between ``body_a`` and ``body_b`` (q = theta_a - theta_b)."""
     return LinearTerm(tuple((b, c) for b, c in ((body_a, 1.0), (body_b, -1.0)) if b != GROUND), stiffness, damping)
+
+
+Tie = tuple[tuple[str, float], ...]  # a kinematic constraint sum(coef * theta_body) = 0, ground left out
+
+
+def _tie(*pairs: tuple[str, float]) -> Tie:
+    return tuple((b, c) for b, c in pairs if b != GROUND)
+
+
+def tie_pair(body_a: str, body_b: str) -> Tie:
+    """theta_a - theta_b = 0 (a torsional element closed, or a clutch locked)."""
+    return _tie((body_a, 1.0), (body_b, -1.0))
+
+
+def invert_monotone(fun: Any, target: float, scale: float) -> float:
+    """Root of ``fun(x) = target`` for a monotone increasing ``fun``, bracketed by expansion from
+    ``[-scale, scale]`` (static deflections of the nonlinear laws, ``initial.py``)."""
+    from scipy.optimize import brentq
+
+    lo, hi = -scale, scale
+    for _ in range(200):
+        if fun(lo) <= target <= fun(hi):
+            break
+        lo, hi = 2 * lo, 2 * hi
+    else:  # pragma: no cover
+        raise ValueError("no bracket")
+    return float(brentq(lambda x: fun(x) - target, lo, hi, xtol=1e-18, rtol=1e-14, maxiter=500))
+
+
+class Element:
+    """What every coupling type provides to the rest of the model (Modelica's "partial model").
+
+    A coupling module subclasses this next to its equation and overrides what applies to it; the
+    defaults say "this element has none of that". Every consumer iterates ``model.couplings`` and
+    calls these hooks, never ``isinstance``:
+
+    - ``compile_into(rows)`` (``compile.py``): append the element's kernel rows, return
+      ``(KIND_*, row)``; ``declare_inputs(rows)`` runs first, for actuator inputs.
+    - ``linear_terms()`` (``modal.py``, the stability estimate): stiffness and damping at the
+      modal operating point; ``rigid_ties()``: constraints of elements locked at the start.
+    - ``ratio_edge()`` (``kinematics.rigid_ratios``): ``(body_a, body_b, omega_b/omega_a)`` of a
+      permanent fixed-ratio connection; ``speed_ties()`` (``kinematics.constrained_speeds``): the
+      speed constraints closed at the start.
+    - ``mean_torques(speed)`` (``initial.py``): external mean torque on bodies at the given speeds;
+      ``static_edge()`` / ``static_deflection()``: how a deflection element carries a static load;
+      ``FIXED_RATIO = False`` marks elements under which no static equilibrium is solved.
+    """
+
+    TYPE: ClassVar[str]
+    FIXED_RATIO: ClassVar[bool] = True
+
+    def declare_inputs(self, rows: Any) -> None:
+        """Register actuator inputs (``rows.add_clutch_input`` / ``rows.add_sleeve``); default none."""
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:  # pragma: no cover - every type overrides
+        raise NotImplementedError(f"{type(self).__name__} has no compile_into()")
+
+    def linear_terms(self) -> list[LinearTerm]:
+        return []
+
+    def rigid_ties(self) -> list[Tie]:
+        return []
+
+    def ratio_edge(self) -> tuple[str, str, float] | None:
+        return None
+
+    def speed_ties(self) -> list[Tie]:
+        return []
+
+    def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:  # noqa: ARG002
+        return []
+
+    def static_edge(self) -> tuple[str, float, str, float] | None:
+        """``(body_a, c_a, body_b, c_b)`` of a deflection q = c_a theta_a + c_b theta_b that carries a
+        static generalized force F (tau_a = -c_a F, tau_b = -c_b F); None if not a deflection element."""
+        return None
+
+    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:  # pragma: no cover
+        raise NotImplementedError(f"{type(self).__name__} has no static_deflection()")
+
+
+class TwistElement(Element):
+    """An element on the twist ``theta_a - theta_b`` of two bodies that is always closed (shaft,
+    clutch damper, torsional backlash): a ratio-1 connection, a speed tie at the start, a static
+    deflection edge with q = theta_a - theta_b."""
+
+    body_a: str
+    body_b: str
+
+    def ratio_edge(self) -> tuple[str, str, float]:
+        return self.body_a, self.body_b, 1.0
+
+    def speed_ties(self) -> list[Tie]:
+        return [tie_pair(self.body_a, self.body_b)]
+
+    def static_edge(self) -> tuple[str, float, str, float]:
+        return self.body_a, 1.0, self.body_b, -1.0
+
+
+class NlElement(Element):
+    """A speed/angle coupling of the kernel's ``nl`` slot (docs/shifting_elements.md): subclasses
+    set ``TYPE``, a unique ``KERNEL_ID``, ``LAW`` (the compiled law ``(d, wa, wb, p, u) -> (T, loss_w)``,
+    wrapped in ``staticmethod``), fields ``body_a`` / ``body_b`` (``body_b`` may be ``ground``) and
+    ``kernel_row()``; optionally ``RIGID = True`` (starts with both sides at one speed) and
+    ``linear_twist_rad()``. Registered by one line in ``elements/__init__.py`` (``NL_TYPES``)."""
+
+    KERNEL_ID: ClassVar[int]
+    LAW: ClassVar[Any]
+    RIGID: ClassVar[bool] = False
+    FIXED_RATIO: ClassVar[bool] = False
+    body_a: str
+    body_b: str
+
+    def kernel_row(self) -> tuple[float, ...]:  # pragma: no cover - every nl type overrides
+        raise NotImplementedError
+
+    def linear_twist_rad(self) -> float:
+        """Twist where ``modes`` linearises the law (default 0)."""
+        return 0.0
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        from ..codes import KIND_NL
+
+        row = tuple(float(x) for x in self.kernel_row())
+        if len(row) > NL_WIDTH:  # pragma: no cover - element modules keep within NL_WIDTH
+            raise ValueError(f"{self.TYPE} {self.name!r}: kernel_row() has {len(row)} > {NL_WIDTH} values")  # type: ignore[attr-defined]
+        return KIND_NL, rows.add(nl_kind=int(self.KERNEL_ID), nl_body=(rows.body(self.body_a), rows.body(self.body_b)),
+                                 nl_par=row + (0.0,) * (NL_WIDTH - len(row)))  # fmt: skip
+
+    def speed_ties(self) -> list[Tie]:
+        return [tie_pair(self.body_a, self.body_b)] if self.RIGID else []
+
+    def linear_terms(self) -> list[LinearTerm]:
+        """Numerical tangent stiffness and damping of the compiled law at ``linear_twist_rad()``, at
+        rest (central differences); a pure speed law (drag, tyre, engine map) has no stiffness."""
+        law = type(self).LAW
+        row = np.array(self.kernel_row() or (0.0,), dtype=np.float64)
+        u = np.zeros(8)
+        d0 = float(self.linear_twist_rad())
+        h = 1e-7 * max(1.0, abs(d0))
+        k = (law(d0 + h, 0.0, 0.0, row, u)[0] - law(d0 - h, 0.0, 0.0, row, u)[0]) / (2 * h)
+        hv = 1e-7
+        damping = (law(d0, hv, 0.0, row, u)[0] - law(d0, -hv, 0.0, row, u)[0]) / (2 * hv)
+        k = float(k) if k > 0.0 else 0.0
+        damping = float(damping) if damping > 0.0 else 0.0  # d T / d omega_a at rest (smoothed friction: T_c / v_s)
+        if k == 0.0 and damping == 0.0:
+            return []
+        return [twist_term(self.body_a, self.body_b, k, damping)]

@@ -39,12 +39,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 from numba import njit
 
+from ..codes import KIND_CLUTCH
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed, twist_term, xi
+from .base import LinearTerm, TwistElement, body_ref, invert_monotone, packed, twist_term, xi
 
 __all__ = ["CD_WIDTH", "ClutchDamper", "clutch_damper_law", "clutch_stage_region", "clutch_torque_exact",
            "clutch_torque_smoothed"]  # fmt: skip
@@ -61,7 +62,7 @@ CD_WIDTH = 7
 
 
 @dataclass(frozen=True)
-class ClutchDamper:
+class ClutchDamper(TwistElement):
     """Two-stage clutch damper with hysteresis between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "clutch_damper"
@@ -99,6 +100,24 @@ class ClutchDamper:
     def linear_terms(self) -> list[LinearTerm]:
         """Stage 1 (k_c1, 004 eq. 1-2); the hysteresis is friction, not damping."""
         return [twist_term(self.body_a, self.body_b, self.stage1_stiffness_nm_rad)]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        exact = (rows.contact or self.form) == "exact"
+        return KIND_CLUTCH, rows.add(clutch_body=(rows.body(self.body_a), rows.body(self.body_b)), clutch_par=self.pack(),
+                                     clutch_exact=1 if exact else 0)  # fmt: skip
+
+    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:  # noqa: ARG002
+        """Twist (rad) at which the law carries torque ``force`` at rest (004 eq. 10-12)."""
+        p = [float(x) for x in cm.clutch_par[row]]
+        exact = int(cm.clutch_exact[row])
+        phi = p[CD_PHI]
+
+        def torque(d: float) -> float:
+            return clutch_damper_law(d, 0.0, p[CD_K1], p[CD_K2], phi, p[CD_H1], p[CD_H2], p[CD_SIGMA], p[CD_SIGMA_V],
+                                     exact, clutch_stage_region(d, phi), 0)[0]  # 004 eq. 10-12 # fmt: skip
+
+        return invert_monotone(torque, force, max(phi, 1e-3))
 
     def pack(self) -> tuple[float, ...]:
         """The kernel row of this damper (``CD_*`` columns)."""

@@ -10,20 +10,21 @@ Loss power ``c * omega**2`` (W).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from numba import njit
 
 from ..fields import Fields
-from .base import LinearTerm, body_ref
+from ..codes import KIND_DRAG
+from .base import Element, LinearTerm, body_ref
 
 __all__ = ["Drag", "viscous_law"]
 
 
 @dataclass(frozen=True)
-class Drag:
+class Drag(Element):
     """Viscous drag of ``body`` to ground."""
 
     TYPE: ClassVar[str] = "drag"
@@ -34,6 +35,13 @@ class Drag:
 
     def linear_terms(self) -> list[LinearTerm]:
         return [LinearTerm(((self.body, 1.0),), 0.0, self.coefficient_nms_rad)]  # to ground
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        return KIND_DRAG, rows.add(drag_body=rows.body(self.body), drag_par=self.coefficient_nms_rad)
+
+    def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:
+        return [(self.body, -(self.coefficient_nms_rad * speed_rad_s[self.body]))]  # 004 eq. 22
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> Drag:

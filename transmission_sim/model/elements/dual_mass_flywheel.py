@@ -44,13 +44,13 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_ref
+from .base import NlElement, body_ref
 
 __all__ = ["DualMassFlywheel", "dual_mass_flywheel_torque"]
 
 
 @dataclass(frozen=True)
-class DualMassFlywheel:
+class DualMassFlywheel(NlElement):
     """Two-stage DMF damper with free play and dry friction between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "dual_mass_flywheel"
@@ -136,3 +136,7 @@ def dual_mass_flywheel_torque(d, wa, wb, p, u):  # noqa: ARG001 - u unused (unif
     t_f = m0 * scale * math.tanh(s_v * dv)  # 002 T_DMF, M0 term (on the sliding speed, see docstring)
     t_c = c * dv
     return scale * t_k + t_f + t_c, (t_f + t_c) * dv
+
+
+# the compiled law of each element class above (NlElement.LAW)
+DualMassFlywheel.LAW = staticmethod(dual_mass_flywheel_torque)

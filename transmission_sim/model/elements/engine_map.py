@@ -40,7 +40,7 @@ import numpy as np
 from numba import njit
 
 from ..fields import Fields
-from .base import NL_WIDTH, body_or_ground, body_ref
+from .base import NL_WIDTH, NlElement, body_or_ground, body_ref
 
 __all__ = ["EngineMap", "engine_map_torque"]
 
@@ -65,7 +65,7 @@ def _axis(f: Fields, key: str, scale: float) -> tuple[float, ...]:
 
 
 @dataclass(frozen=True)
-class EngineMap:
+class EngineMap(NlElement):
     """Engine torque table on ``body_a`` (crank) against ``body_b`` (housing)."""
 
     TYPE: ClassVar[str] = "engine_map"
@@ -174,3 +174,7 @@ def engine_map_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d u
         + ts * ta * p[t0 + (i + 1) * n + j + 1]
     )  # 001 "Calculation of input torque": T_e = f(n_e, throttle), bilinear in the table
     return -t_e, -t_e * w
+
+
+# the compiled law of each element class above (NlElement.LAW)
+EngineMap.LAW = staticmethod(engine_map_torque)

@@ -29,10 +29,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
+from ..codes import KIND_FRICTION, U_BRAKE
 from ..fields import Fields
-from .base import GROUND, LinearTerm, body_or_ground, body_ref, packed
+from .base import Element, GROUND, LinearTerm, Tie, body_or_ground, body_ref, packed, tie_pair
 
 __all__ = ["FC_WIDTH", "FrictionClutch", "pack_friction"]
 
@@ -52,10 +53,11 @@ def pack_friction(kiss_point_offset_nm: float, torque_per_pressure_nm_pa: float,
 
 
 @dataclass(frozen=True)
-class FrictionClutch:
+class FrictionClutch(Element):
     """Clutch (or brake to ground) whose capacity is commanded per step."""
 
     TYPE: ClassVar[str] = "friction_clutch"
+    FIXED_RATIO: ClassVar[bool] = False  # no static equilibrium under it (initial.py)
 
     name: str
     body_a: str
@@ -74,6 +76,22 @@ class FrictionClutch:
         if self.initial_capacity_nm <= 0.0:
             return []
         return [tuple((b, c) for b, c in ((self.body_a, 1.0), (self.body_b, -1.0)) if b != GROUND)]
+
+
+    def declare_inputs(self, rows: Any) -> None:
+        if self.command == "clutch":
+            rows.add_clutch_input(self.name)
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        src = U_BRAKE if self.command == "brake_pressure" else rows.clutch_input(self.name)
+        return KIND_FRICTION, rows.add(
+            fc_body=(rows.body(self.body_a), rows.body(self.body_b)),
+            fc_par=pack_friction(self.kiss_point_offset_nm, self.torque_per_pressure_nm_pa, self.initial_capacity_nm),
+            fc_src=src, fc_sync=-1)  # fmt: skip
+
+    def speed_ties(self) -> list[Tie]:
+        """Closed at the start if it starts with a capacity."""
+        return [tie_pair(self.body_a, self.body_b)] if self.initial_capacity_nm > 0.0 else []
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> FrictionClutch:

@@ -30,13 +30,13 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import body_or_ground, body_ref
+from .base import NlElement, body_or_ground, body_ref
 
 __all__ = ["FrictionDamper", "friction_damper_torque"]
 
 
 @dataclass(frozen=True)
-class FrictionDamper:
+class FrictionDamper(NlElement):
     """Coulomb friction damper between ``body_a`` and ``body_b`` (or ground)."""
 
     TYPE: ClassVar[str] = "friction_damper"
@@ -75,3 +75,7 @@ def friction_damper_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, u unused (unif
     dv = wa - wb
     t = p[0] * math.tanh(dv / p[1]) + p[2] * dv  # regularised Coulomb friction + viscous part
     return t, t * dv
+
+
+# the compiled law of each element class above (NlElement.LAW)
+FrictionDamper.LAW = staticmethod(friction_damper_torque)

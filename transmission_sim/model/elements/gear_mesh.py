@@ -43,8 +43,11 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numba import njit
 
+from ..codes import KIND_MESH
+from ..errors import ModelError
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed, xi
+from .oil_film import pack_oil
+from .base import Element, LinearTerm, Tie, _tie, body_ref, invert_monotone, packed, xi
 
 __all__ = [
     "HARM_AMPLITUDE",
@@ -88,6 +91,17 @@ def pack_mesh(r_a_m: float, r_b_m: float, stiffness_n_m: float, damping_ns_m: fl
     })  # fmt: skip
 
 
+def add_mesh_row(rows: Any, name: str, bodies: tuple[int, int, int], row: tuple[float, ...], exact: bool,
+                 harmonics: Sequence[Any], teeth_a: int | None, angles: tuple[float, float],
+                 oil: tuple[float, ...]) -> int:
+    """Append one mesh (gear mesh or planetary mesh) to the compiled rows; returns its mesh row."""
+    j = rows.add(mesh_body=bodies, mesh_par=row, mesh_exact=1 if exact else 0, mesh_oil=oil, mesh_angles_rad=angles,
+                 mesh_names=name)  # fmt: skip
+    rows.extend(mesh_harm=[(h.order * float(teeth_a or 0), h.amplitude_n_m, h.phase_rad) for h in harmonics])
+    rows.add(mesh_harm_start=rows.count("mesh_harm"))
+    return j
+
+
 @dataclass(frozen=True)
 class StiffnessHarmonic:
     """One Fourier term of the mesh stiffness over the mesh phase (003 eq. 4)."""
@@ -98,7 +112,7 @@ class StiffnessHarmonic:
 
 
 @dataclass(frozen=True)
-class GearMesh:
+class GearMesh(Element):
     """Gear pair ``body_a`` (driver) -> ``body_b`` (driven)."""
 
     TYPE: ClassVar[str] = "gear_mesh"
@@ -203,6 +217,43 @@ class GearMesh:
     def linear_terms(self) -> list[LinearTerm]:
         """Mean stiffness k_m on delta = r_a theta_a - r_b theta_b, in contact (004 eq. 3-7)."""
         return [LinearTerm(((self.body_a, self.base_radius_a_m), (self.body_b, -self.base_radius_b_m)), self.stiffness_n_m)]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        a, b = rows.body(self.body_a), rows.body(self.body_b)
+        sigma = rows.sigma_1_m if rows.sigma_1_m is not None else self.sigma_1_m
+        row = pack_mesh(self.base_radius_a_m, self.base_radius_b_m, self.stiffness_n_m,
+                        self.damping_coefficient_ns_m(rows.inertia(a), rows.inertia(b)), self.half_backlash_m, sigma,
+                        damping_always=self.damping == "always")  # fmt: skip
+        return KIND_MESH, add_mesh_row(rows, self.name, (a, b, -1), row, (rows.contact or self.contact) == "exact",
+                                       self.stiffness_harmonics, self.teeth_a,
+                                       (self.pressure_angle_rad, self.helix_angle_rad), pack_oil(self.oil_film))  # fmt: skip
+
+    def ratio_edge(self) -> tuple[str, str, float]:
+        return self.body_a, self.body_b, self.base_radius_a_m / self.base_radius_b_m
+
+    def speed_ties(self) -> list[Tie]:
+        return [_tie((self.body_a, self.base_radius_a_m), (self.body_b, -self.base_radius_b_m))]
+
+    def static_edge(self) -> tuple[str, float, str, float]:
+        return self.body_a, self.base_radius_a_m, self.body_b, -self.base_radius_b_m  # delta = r_a th_a - r_b th_b
+
+    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:
+        """Mesh deflection delta (m) at which the law carries mesh force ``force`` (N) at rest, mean
+        stiffness (004 eq. 13 / 14); zero force sits at the centre of the backlash."""
+        p = [float(x) for x in cm.mesh_par[row]]
+        km, xb = p[MESH_K], p[MESH_XB]
+        if force == 0.0:
+            return 0.0
+        if km == 0.0:
+            raise ModelError(cm.model.source_path, key, "zero-stiffness mesh cannot carry the mean torque")
+        exact = int(cm.mesh_exact[row])
+
+        def mesh_force(d: float) -> float:
+            return clearance_law(d, 0.0, km, p[MESH_C], xb, p[MESH_SIGMA], p[MESH_DAMP_ALWAYS], exact,
+                                 backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness # fmt: skip
+
+        return invert_monotone(mesh_force, force, max(xb, 1e-6) * 2)
 
     def effective_mass_kg(self, inertia_a_kg_m2: float, inertia_b_kg_m2: float) -> float:
         """m_e = I_a*I_b / (I_a*r_b^2 + I_b*r_a^2) (kg), 003 eq. 5."""

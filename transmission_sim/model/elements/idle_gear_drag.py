@@ -58,7 +58,7 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import GROUND, body_or_ground, body_ref
+from .base import GROUND, NlElement, body_or_ground, body_ref
 
 __all__ = [
     "BearingDrag",
@@ -105,7 +105,7 @@ class ConeShearDrag:
 
 
 @dataclass(frozen=True)
-class IdleGearDrag:
+class IdleGearDrag(NlElement):
     """Drag of idle gear ``body_a`` against ``body_b`` (its shaft, or ``ground``)."""
 
     TYPE: ClassVar[str] = "idle_gear_drag"
@@ -256,3 +256,7 @@ def idle_gear_drag_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, u unused (unifo
     t += p[11] * dw  # 002 eq. 14
     t *= p[0]  # 002 eq. 15 (sum), times scale
     return t, t * dw
+
+
+# the compiled law of each element class above (NlElement.LAW)
+IdleGearDrag.LAW = staticmethod(idle_gear_drag_torque)

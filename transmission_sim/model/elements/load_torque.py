@@ -9,14 +9,15 @@ when the load drives the body.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from numba import njit
 
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed
+from ..codes import KIND_LOAD
+from .base import Element, LinearTerm, body_ref, packed
 
 __all__ = ["LOAD_WIDTH", "LoadTorque", "load_law", "pack_load"]
 
@@ -32,7 +33,7 @@ def pack_load(torque_nm: float, coefficient_nms_rad: float) -> tuple[float, ...]
 
 
 @dataclass(frozen=True)
-class LoadTorque:
+class LoadTorque(Element):
     """Constant load torque on ``body``."""
 
     TYPE: ClassVar[str] = "load_torque"
@@ -43,6 +44,13 @@ class LoadTorque:
 
     def linear_terms(self) -> list[LinearTerm]:
         return []  # a constant torque: no stiffness, no damping
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        return KIND_LOAD, rows.add(load_body=rows.body(self.body), load_par=self.pack())
+
+    def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:  # noqa: ARG002
+        return [(self.body, -self.torque_nm)]
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> LoadTorque:

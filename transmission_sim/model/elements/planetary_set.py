@@ -25,10 +25,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
+from ..codes import KIND_PLANETARY
 from ..fields import Fields
-from .base import LinearTerm, body_ref
+from .gear_mesh import add_mesh_row, pack_mesh
+from .oil_film import pack_oil
+from .base import Element, LinearTerm, Tie, _tie, body_ref
 
 __all__ = ["PL_COUNT", "PL_FIRST", "PlanetarySet"]
 
@@ -39,10 +42,11 @@ PL_COUNT = 1
 
 
 @dataclass(frozen=True)
-class PlanetarySet:
+class PlanetarySet(Element):
     """Simple planetary set (one planet row)."""
 
     TYPE: ClassVar[str] = "planetary_set"
+    FIXED_RATIO: ClassVar[bool] = False  # no static equilibrium under it (initial.py)
 
     name: str
     sun: str
@@ -60,6 +64,22 @@ class PlanetarySet:
         """One three-body term per mesh (sun-planet, planet-ring), in contact."""
         return [LinearTerm(((a, ca), (b, cb), (c, cc)), self.stiffness_n_m, self.damping_ns_m)
                 for _, a, b, c, ca, cb, cc in self.mesh_coefficients()]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        """A ``pl_range`` row plus two mesh rows per planet (sun-planet, planet-ring), exact contact
+        unless the run overrides the contact form."""
+        span = {PL_FIRST: rows.count("mesh_body"), PL_COUNT: 2 * len(self.planets)}
+        k = rows.add(pl_range=tuple(span[q] for q in range(len(span))))
+        sigma = rows.sigma_1_m if rows.sigma_1_m is not None else 1.0e10
+        for name, a, b, cc, ca, cb, ccc in self.mesh_coefficients():
+            row = pack_mesh(ca, -cb, self.stiffness_n_m, self.damping_ns_m, self.half_backlash_m, sigma, r_c_m=ccc)
+            add_mesh_row(rows, name, (rows.body(a), rows.body(b), rows.body(cc)), row, (rows.contact or "exact") == "exact",
+                         (), None, (0.0, 0.0), pack_oil(None))  # fmt: skip
+        return KIND_PLANETARY, k
+
+    def speed_ties(self) -> list[Tie]:
+        return [_tie((a, ca), (b, cb), (cc, ccc)) for _, a, b, cc, ca, cb, ccc in self.mesh_coefficients()]
 
     def mesh_coefficients(self) -> list[tuple[str, str, str, str, float, float, float]]:
         """(mesh name, a, b, carrier, c_a, c_b, c_c) per mesh: delta = c_a th_a + c_b th_b + c_c th_c."""

@@ -11,18 +11,19 @@ Loss power ``c * (omega_a - omega_b)**2`` (W).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ..fields import Fields
-from .base import LinearTerm, body_ref, twist_term
+from ..codes import KIND_RELDRAG
+from .base import Element, LinearTerm, body_ref, twist_term
 
 __all__ = ["RelativeDrag"]
 
 
 @dataclass(frozen=True)
-class RelativeDrag:
+class RelativeDrag(Element):
     """Viscous drag between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "relative_drag"
@@ -34,6 +35,15 @@ class RelativeDrag:
 
     def linear_terms(self) -> list[LinearTerm]:
         return [twist_term(self.body_a, self.body_b, 0.0, self.coefficient_nms_rad)]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        return KIND_RELDRAG, rows.add(reldrag_body=(rows.body(self.body_a), rows.body(self.body_b)),
+                                      reldrag_par=self.coefficient_nms_rad)
+
+    def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:
+        td = self.coefficient_nms_rad * (speed_rad_s[self.body_a] - speed_rad_s[self.body_b])  # 004 eq. 23
+        return [(self.body_a, -td), (self.body_b, td)]
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> RelativeDrag:

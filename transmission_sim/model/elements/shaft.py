@@ -10,14 +10,16 @@ Limits: stiffness >= 0, damping >= 0. Loss power ``c * (omega_a - omega_b)**2`` 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from numba import njit
 
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed, twist_term
+from ..codes import KIND_SHAFT
+from ..errors import ModelError
+from .base import LinearTerm, TwistElement, body_ref, packed, twist_term
 
 __all__ = ["SHAFT_C", "SHAFT_K", "SHAFT_WIDTH", "Shaft", "shaft_law"]
 
@@ -28,7 +30,7 @@ SHAFT_WIDTH = 2
 
 
 @dataclass(frozen=True)
-class Shaft:
+class Shaft(TwistElement):
     """Spring-damper between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "shaft"
@@ -53,6 +55,19 @@ class Shaft:
 
     def linear_terms(self) -> list[LinearTerm]:
         return [twist_term(self.body_a, self.body_b, self.stiffness_nm_rad, self.damping_nms_rad)]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        return KIND_SHAFT, rows.add(shaft_body=(rows.body(self.body_a), rows.body(self.body_b)), shaft_par=self.pack())
+
+    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:  # noqa: ARG002
+        """Twist (rad) at transmitted torque ``force`` (N m): T / k."""
+        k = self.stiffness_nm_rad
+        if k == 0.0:
+            if force != 0.0:
+                raise ModelError(cm.model.source_path, key, "zero-stiffness shaft cannot carry the mean torque")
+            return 0.0
+        return force / k
 
     def pack(self) -> tuple[float, ...]:
         """The kernel row of this shaft (``SHAFT_*`` columns)."""

@@ -28,13 +28,13 @@ from typing import ClassVar
 from numba import njit
 
 from ..fields import Fields
-from .base import GROUND, body_or_ground, body_ref
+from .base import GROUND, NlElement, body_or_ground, body_ref
 
 __all__ = ["SpeedController", "speed_controller_torque"]
 
 
 @dataclass(frozen=True)
-class SpeedController:
+class SpeedController(NlElement):
     """Proportional speed hold of ``body_a`` at ``reference_speed_rad_s`` against the housing."""
 
     TYPE: ClassVar[str] = "speed_controller"
@@ -70,3 +70,7 @@ def speed_controller_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, wb, u unused 
     """(T, absorbed_w): dyno torque (N m) taken from body_a and the power it absorbs (W)."""
     t = p[0] * (wa - p[1])  # dyno speed hold
     return t, t * wa
+
+
+# the compiled law of each element class above (NlElement.LAW)
+SpeedController.LAW = staticmethod(speed_controller_torque)

@@ -35,10 +35,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
+from ..codes import KIND_SYNC
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed, twist_term
+from .friction_clutch import pack_friction
+from .torsional_backlash import pack_backlash
+from .base import Element, LinearTerm, Tie, body_ref, packed, tie_pair, twist_term
 
 __all__ = ["SY_INT_WIDTH", "SY_WIDTH", "Synchronizer"]
 
@@ -61,10 +64,11 @@ SY_WIDTH = 6
 
 
 @dataclass(frozen=True)
-class Synchronizer:
+class Synchronizer(Element):
     """Cone synchronizer + dog clutch of ``gear`` on ``shaft``, one side of sleeve ``sleeve``."""
 
     TYPE: ClassVar[str] = "synchronizer"
+    FIXED_RATIO: ClassVar[bool] = False  # no static equilibrium under it (initial.py)
 
     name: str
     gear: str
@@ -104,6 +108,28 @@ class Synchronizer:
         if not self.engaged_at_start:
             return []
         return [twist_term(self.gear, self.shaft, self.dog_stiffness_nm_rad, self.dog_damping_nms_rad)]
+
+
+    def declare_inputs(self, rows: Any) -> None:
+        """One sleeve input per sleeve name (travel: the smaller of its two sides)."""
+        rows.add_sleeve(self.sleeve, self.side, self.travel_m, self.initial_position_m, self.name)
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        """The synchronizer row plus its cone (a friction row) and its dogs (a backlash row)."""
+        g, sh = rows.body(self.gear), rows.body(self.shaft)
+        k = rows.count("sy_int")
+        wiring = {SY_GEAR: g, SY_SHAFT: sh, SY_U: rows.sleeve_input(self.sleeve), SY_SIDE: self.side,
+                  SY_FRICTION_ROW: rows.count("fc_body"), SY_BACKLASH_ROW: rows.count("bl_body")}  # fmt: skip
+        rows.add(sy_int=tuple(wiring[q] for q in range(SY_INT_WIDTH)), sy_par=self.pack())
+        rows.add(fc_body=(g, sh), fc_par=pack_friction(0.0, 0.0, 0.0), fc_src=-1, fc_sync=k)
+        rows.add(bl_body=(g, sh), bl_exact=1, bl_sync=k,
+                 bl_par=pack_backlash(self.dog_stiffness_nm_rad, self.dog_damping_nms_rad, self.dog_half_clearance_rad,
+                                      1.0e6))  # fmt: skip
+        return KIND_SYNC, k
+
+    def speed_ties(self) -> list[Tie]:
+        """Gear and shaft together if the sleeve starts at or beyond the dogs."""
+        return [tie_pair(self.gear, self.shaft)] if self.engaged_at_start else []
 
     def pack(self) -> tuple[float, ...]:
         """The float kernel row (``SY_*`` columns); the integer row is wired by compile.py."""

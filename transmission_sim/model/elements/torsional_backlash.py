@@ -24,10 +24,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
+from ..codes import KIND_BACKLASH
+from ..errors import ModelError
 from ..fields import Fields
-from .base import LinearTerm, body_ref, packed, twist_term
+from .gear_mesh import backlash_region, clearance_law
+from .base import LinearTerm, TwistElement, body_ref, invert_monotone, packed, twist_term
 
 __all__ = ["BL_C", "BL_DAMP_ALWAYS", "BL_K", "BL_SIGMA", "BL_WIDTH", "BL_XB", "TorsionalBacklash", "pack_backlash"]
 
@@ -50,7 +53,7 @@ def pack_backlash(stiffness_nm_rad: float, damping_nms_rad: float, half_clearanc
 
 
 @dataclass(frozen=True)
-class TorsionalBacklash:
+class TorsionalBacklash(TwistElement):
     """Elasto-backlash between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "torsional_backlash"
@@ -86,6 +89,28 @@ class TorsionalBacklash:
     def linear_terms(self) -> list[LinearTerm]:
         """In contact (clearance closed)."""
         return [twist_term(self.body_a, self.body_b, self.stiffness_nm_rad, self.damping_nms_rad)]
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        exact = (rows.contact or self.contact) == "exact"
+        return KIND_BACKLASH, rows.add(bl_body=(rows.body(self.body_a), rows.body(self.body_b)), bl_par=self.pack(),
+                                       bl_exact=1 if exact else 0, bl_sync=-1)  # fmt: skip
+
+    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:
+        """Twist (rad) at which the clearance law carries torque ``force`` at rest (003 eq. 6 / 004 eq. 14)."""
+        p = [float(x) for x in cm.bl_par[row]]
+        xb = p[BL_XB]
+        if force == 0.0:
+            return 0.0
+        if p[BL_K] == 0.0:
+            raise ModelError(cm.model.source_path, key, "zero-stiffness backlash cannot carry the mean torque")
+        exact = int(cm.bl_exact[row])
+
+        def torque(d: float) -> float:
+            return clearance_law(d, 0.0, p[BL_K], p[BL_C], xb, p[BL_SIGMA], p[BL_DAMP_ALWAYS], exact,
+                                 backlash_region(d, xb))[0]  # 003 eq. 6 / 004 eq. 14 # fmt: skip
+
+        return invert_monotone(torque, force, max(xb, 1e-6) * 2)
 
     def pack(self) -> tuple[float, ...]:
         return pack_backlash(self.stiffness_nm_rad, self.damping_nms_rad, self.half_clearance_rad, self.sigma_rad,

@@ -55,7 +55,7 @@ import numpy as np
 from numba import njit
 
 from ..fields import Fields
-from .base import GROUND, body_or_ground, body_ref
+from .base import GROUND, NlElement, body_or_ground, body_ref
 
 __all__ = ["GRAVITY_M_S2", "RoadLoad", "Tyre", "road_load_torque", "tyre_torque"]
 
@@ -66,7 +66,7 @@ _NO_INPUT = np.zeros(0)
 
 
 @dataclass(frozen=True)
-class Tyre:
+class Tyre(NlElement):
     """Longitudinal tyre force between a wheel (``body_a``) and the vehicle body (``body_b``)."""
 
     TYPE: ClassVar[str] = "tyre"
@@ -121,7 +121,7 @@ class Tyre:
 
 
 @dataclass(frozen=True)
-class RoadLoad:
+class RoadLoad(NlElement):
     """Rolling resistance, aerodynamic drag and grade on the vehicle body (``body_a``) to ground."""
 
     TYPE: ClassVar[str] = "road_load"
@@ -213,3 +213,8 @@ def road_load_torque(d, wa, wb, p, u):  # noqa: ARG001 - nl slot signature (d, u
     f_aero = p[2] * v * abs(v)  # 000 vehicle: aerodynamic drag 1/2 rho C_d A v^2
     f_grade = p[3]  # 000 vehicle: road slope m g sin(alpha)
     return r * (f_roll + f_aero + f_grade), (f_roll + f_aero) * v
+
+
+# the compiled law of each element class above (NlElement.LAW)
+Tyre.LAW = staticmethod(tyre_torque)
+RoadLoad.LAW = staticmethod(road_load_torque)

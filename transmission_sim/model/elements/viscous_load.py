@@ -8,19 +8,20 @@ Loss (absorbed) power ``c * omega**2`` (W).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ..fields import Fields
-from .base import LinearTerm, body_ref
+from ..codes import KIND_LOAD
+from .base import Element, LinearTerm, body_ref
 from .load_torque import pack_load
 
 __all__ = ["ViscousLoad"]
 
 
 @dataclass(frozen=True)
-class ViscousLoad:
+class ViscousLoad(Element):
     """Viscous load on ``body``."""
 
     TYPE: ClassVar[str] = "viscous_load"
@@ -31,6 +32,13 @@ class ViscousLoad:
 
     def linear_terms(self) -> list[LinearTerm]:
         return [LinearTerm(((self.body, 1.0),), 0.0, self.coefficient_nms_rad)]  # to ground
+
+
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        return KIND_LOAD, rows.add(load_body=rows.body(self.body), load_par=self.pack())
+
+    def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:
+        return [(self.body, -(self.coefficient_nms_rad * speed_rad_s[self.body]))]
 
     @classmethod
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> ViscousLoad:

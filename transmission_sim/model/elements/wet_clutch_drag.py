@@ -42,7 +42,7 @@ from typing import ClassVar, Literal
 from numba import njit
 
 from ..fields import Fields
-from .base import body_or_ground, body_ref
+from .base import NlElement, body_or_ground, body_ref
 
 __all__ = ["WetClutchDrag", "wet_clutch_drag_torque"]
 
@@ -50,7 +50,7 @@ DragState = Literal["oil-film", "mixed", "mist"]
 
 
 @dataclass(frozen=True)
-class WetClutchDrag:
+class WetClutchDrag(NlElement):
     """Drag of the open wet clutch between ``body_a`` and ``body_b``."""
 
     TYPE: ClassVar[str] = "wet_clutch_drag"
@@ -148,3 +148,7 @@ def wet_clutch_drag_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, u unused (unif
     )  # 002 eq. 20
     t = t_oil + t_mix + t_mist  # 002 eq. 21
     return t, t * dw
+
+
+# the compiled law of each element class above (NlElement.LAW)
+WetClutchDrag.LAW = staticmethod(wet_clutch_drag_torque)
