@@ -23,6 +23,7 @@ from .planetary_set import PlanetarySet
 from .relative_drag import RelativeDrag
 from .shaft import Shaft
 from .speed_controller import SpeedController
+from .splined_hub import SplinedHub
 from .synchronizer import Synchronizer
 from .torsional_backlash import TorsionalBacklash
 from .vehicle import RoadLoad, Tyre
@@ -57,7 +58,7 @@ __all__ = [
 # Speed/angle couplings of the kernel's "nl" slot (base.NlElement, docs/shifting_elements.md):
 # registering one is its line here; nl_dispatch builds the kernel dispatch from this tuple.
 NL_TYPES: tuple[type[NlElement], ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag,
-                                         SpeedController, FrictionDamper)  # fmt: skip
+                                         SpeedController, FrictionDamper, SplinedHub)  # fmt: skip
 
 Coupling = Union[
     Shaft,
