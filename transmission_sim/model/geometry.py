@@ -270,7 +270,7 @@ def _shafts(f: Fields, body_names: Sequence[str] | None, coupling_names: Sequenc
     out: list[ShaftGeometry] = []
     owner: dict[str, str] = {}
     for i, rs in enumerate(raw):
-        sf = Fields(rs, f.file, f"{f.key('shafts')}[{i}]")
+        sf = f.item("shafts", i, rs)
         name = sf.string("name")
         if name in (s.name for s in out):
             raise sf.error("name", f"duplicate shaft name {name!r}")
@@ -321,7 +321,7 @@ def _bevel(bf: Fields, coupling_names: Sequence[str] | None) -> BevelDifferentia
 def _gears(f: Fields, shafts: Sequence[str], mesh_names: Sequence[str]) -> list[GearPlacement]:
     out: list[GearPlacement] = []
     for i, rg in enumerate(f.sequence("gears")):
-        gf = Fields(rg, f.file, f"{f.key('gears')}[{i}]")
+        gf = f.item("gears", i, rg)
         mesh = gf.string("mesh")
         if mesh not in mesh_names:
             raise gf.error("mesh", f"unknown gear mesh {mesh!r} (meshes: {', '.join(mesh_names) or 'none'})")
@@ -343,7 +343,7 @@ def _bearings(f: Fields, shafts: Sequence[str]) -> list[BearingGeometry]:
     if not raw:
         raise f.error("bearings", "at least one bearing pair is required")
     for i, rb in enumerate(raw):
-        bf = Fields(rb, f.file, f"{f.key('bearings')}[{i}]")
+        bf = f.item("bearings", i, rb)
         name = bf.string("name")
         if name in (b.name for b in out):
             raise bf.error("name", f"duplicate bearing name {name!r}")

@@ -30,7 +30,7 @@ import numpy as np
 
 from .compile import CompiledModel
 from .errors import ModelError
-from .fields import Fields
+from .fields import Asked, Fields
 from .overrides import apply_overrides
 from .replay import ReplayOptions
 from .schema import ModelDescription, model_from_dict
@@ -313,13 +313,14 @@ def _split_and_apply(
     return apply_overrides(tree, scn_ovr, file=file, prefix=prefix), model_ovr
 
 
-def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
+def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None, log: list[Asked] | None = None) -> Scenario:
     """Load, resolve and validate a scenario.
 
     Args:
         path: scenario YAML file.
         overrides: dotted path -> value (e.g. from the command line), applied last; string values
             are parsed as YAML scalars.
+        log: receives every scenario key read (``Fields``; the JSON Schema is built from it).
 
     Raises:
         ModelError: naming the file and key of the first problem found.
@@ -329,11 +330,11 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None) 
     if overrides:
         tree, cli_model_ovr = _split_and_apply(tree, overrides, "<overrides>", "")
         model_ovr.update(cli_model_ovr)
-    return _build(tree, model_ovr, path)
+    return _build(tree, model_ovr, path, log)
 
 
-def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path) -> Scenario:
-    f = Fields(tree, path, "")
+def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path, log: list[Asked] | None = None) -> Scenario:
+    f = Fields(tree, path, "", log)
     name = f.string("name")
     description = str(f.get("description", "") or "")
 
@@ -374,7 +375,7 @@ def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path) -> Scena
         raise e.error("body", f"unknown body {body!r} (bodies: {', '.join(model.body_names)})")
     harmonics = []
     for i, rh in enumerate(e.sequence("harmonics", [])):
-        hf = Fields(rh, path, f"engine.harmonics[{i}]")
+        hf = e.item("harmonics", i, rh)
         harmonics.append(
             EngineHarmonic(
                 order=hf.number("order", ge=0.0),

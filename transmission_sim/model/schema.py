@@ -14,7 +14,7 @@ from typing import Any
 
 from .elements import ELEMENT_TYPES, GROUND, Body, Coupling, GearMesh
 from .errors import ModelError
-from .fields import Fields
+from .fields import Asked, Fields
 from .geometry import Geometry, load_geometry, load_geometry_file
 from .yamlio import read_yaml
 
@@ -71,9 +71,10 @@ def load_model(path: str | Path, overrides: Mapping[str, Any] | None = None) -> 
     return model_from_dict(raw, file=str(path))
 
 
-def model_from_dict(raw: object, file: str = "<dict>") -> ModelDescription:
-    """Validate a parsed model mapping (``file`` is only used in error messages)."""
-    f = Fields(raw, file, "")
+def model_from_dict(raw: object, file: str = "<dict>", log: list[Asked] | None = None) -> ModelDescription:
+    """Validate a parsed model mapping (``file`` is only used in error messages; ``log`` receives
+    every key read, see :class:`~transmission_sim.model.fields.Fields`)."""
+    f = Fields(raw, file, "", log)
     name = f.string("name")
     description = str(f.get("description", "") or "")
     source = str(f.get("source", "") or "")
@@ -83,7 +84,7 @@ def model_from_dict(raw: object, file: str = "<dict>") -> ModelDescription:
     if not raw_bodies:
         raise f.error("bodies", "at least one body is required")
     for i, rb in enumerate(raw_bodies):
-        body = Body.from_fields(Fields(rb, file, f"bodies[{i}]"))
+        body = Body.from_fields(f.item("bodies", i, rb))
         if body.name == GROUND:
             raise ModelError(file, f"bodies[{i}].name", f"{GROUND!r} is reserved for the housing (do not declare it)")
         if body.name in (b.name for b in bodies):
@@ -93,7 +94,7 @@ def model_from_dict(raw: object, file: str = "<dict>") -> ModelDescription:
 
     couplings: list[Coupling] = []
     for i, rc in enumerate(f.sequence("couplings", [])):
-        cf = Fields(rc, file, f"couplings[{i}]")
+        cf = f.item("couplings", i, rc)
         kind = cf.get("type")
         cls = ELEMENT_TYPES.get(kind) if isinstance(kind, str) else None
         if cls is None:

@@ -41,6 +41,8 @@ class FrictionDamper(NlElement):
 
     TYPE: ClassVar[str] = "friction_damper"
     KERNEL_ID: ClassVar[int] = 8
+    EXAMPLE: ClassVar[dict] = {"body_a": "a", "body_b": "b", "friction_torque_nm": 4.0, "stick_speed_rad_s": 0.01,
+                               "damping_nms_rad": 0.0}  # yaml_schema.py, docs/elements.md # fmt: skip
 
     name: str
     body_a: str

@@ -156,7 +156,7 @@ class GearMesh(Element):
     def from_fields(cls, f: Fields, bodies: Sequence[str]) -> GearMesh:
         harmonics = []
         for i, raw in enumerate(f.sequence("stiffness_harmonics", [])):
-            h = Fields(raw, f.file, f"{f.key('stiffness_harmonics')}[{i}]")
+            h = f.item("stiffness_harmonics", i, raw)
             harmonics.append(
                 StiffnessHarmonic(
                     order=h.number("order", gt=0.0),

@@ -46,6 +46,9 @@ class SplinedHub(NlElement):
 
     TYPE: ClassVar[str] = "splined_hub"
     KERNEL_ID: ClassVar[int] = 9
+    EXAMPLE: ClassVar[dict] = {"body_a": "a", "body_b": "b", "half_clearance_rad": 0.004, "tooth_stiffness_nm_rad": 2.0e5,
+                               "tooth_damping_nms_rad": 2.0, "preload_torque_nm": 3.0, "preload_stiffness_nm_rad": 50.0,
+                               "smoothing_rad": 1.0e-6}  # yaml_schema.py, docs/elements.md # fmt: skip
 
     name: str
     body_a: str

@@ -25,6 +25,7 @@ class ViscousLoad(Element):
     """Viscous load on ``body``."""
 
     TYPE: ClassVar[str] = "viscous_load"
+    EXAMPLE: ClassVar[dict] = {"body": "b", "coefficient_nms_rad": 0.02}  # yaml_schema.py, docs/elements.md
 
     name: str
     body: str
