@@ -90,3 +90,20 @@ def test_rows_keep_each_family_aligned():
     with pytest.raises(AssertionError, match="shaft"):
         rows.arrays()
     assert {f for f in CompiledModel.__dataclass_fields__} >= set(out)
+
+
+def test_a_type_without_compile_into_or_kernel_row_cannot_be_built():
+    @dataclass(frozen=True)
+    class NoRows(Element):
+        name: str
+
+    @dataclass(frozen=True)
+    class NoKernelRow(NlElement):
+        name: str
+        body_a: str
+        body_b: str
+
+    with pytest.raises(TypeError, match="compile_into"):
+        NoRows("x")
+    with pytest.raises(TypeError, match="kernel_row"):
+        NoKernelRow("x", "a", "b")

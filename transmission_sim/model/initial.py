@@ -146,7 +146,7 @@ def initial_state(
         else:
             force = -need / ca
             on_parent = -cb * force
-        defl[i] = c.static_deflection(cm, int(cm.coupling_local[jc]), force, f"couplings[{jc}]")
+        defl[i] = c.static_deflection(cm, int(cm.coupling_local[jc]), force, f"couplings[{jc}]")  # type: ignore[attr-defined]
         net[p] += on_parent
     residual = net[e]
     if abs(residual) > 1e-6 * max(1.0, float(np.abs(ext).max())):  # pragma: no cover - virtual work guarantees 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -102,7 +103,7 @@ def invert_monotone(fun: Any, target: float, scale: float) -> float:
     return float(brentq(lambda x: fun(x) - target, lo, hi, xtol=1e-18, rtol=1e-14, maxiter=500))
 
 
-class Element:
+class Element(ABC):
     """What every coupling type provides to the rest of the model (Modelica's "partial model").
 
     A coupling module subclasses this next to its equation and overrides what applies to it; the
@@ -127,8 +128,9 @@ class Element:
     def declare_inputs(self, rows: Any) -> None:
         """Register actuator inputs (``rows.add_clutch_input`` / ``rows.add_sleeve``); default none."""
 
-    def compile_into(self, rows: Any) -> tuple[int, int]:  # pragma: no cover - every type overrides
-        raise NotImplementedError(f"{type(self).__name__} has no compile_into()")
+    @abstractmethod
+    def compile_into(self, rows: Any) -> tuple[int, int]:
+        """Append this element's kernel rows to ``rows`` (``compile.Rows``); return ``(KIND_*, row)``."""
 
     def linear_terms(self) -> list[LinearTerm]:
         return []
@@ -147,11 +149,9 @@ class Element:
 
     def static_edge(self) -> tuple[str, float, str, float] | None:
         """``(body_a, c_a, body_b, c_b)`` of a deflection q = c_a theta_a + c_b theta_b that carries a
-        static generalized force F (tau_a = -c_a F, tau_b = -c_b F); None if not a deflection element."""
+        static generalized force F (tau_a = -c_a F, tau_b = -c_b F); None if not a deflection element.
+        A type that returns an edge also defines ``static_deflection(cm, row, force, key) -> q``."""
         return None
-
-    def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:  # pragma: no cover
-        raise NotImplementedError(f"{type(self).__name__} has no static_deflection()")
 
 
 class TwistElement(Element):
@@ -186,8 +186,9 @@ class NlElement(Element):
     body_a: str
     body_b: str
 
-    def kernel_row(self) -> tuple[float, ...]:  # pragma: no cover - every nl type overrides
-        raise NotImplementedError
+    @abstractmethod
+    def kernel_row(self) -> tuple[float, ...]:
+        """The law's parameter row ``p`` (at most ``NL_WIDTH`` floats)."""
 
     def linear_twist_rad(self) -> float:
         """Twist where ``modes`` linearises the law (default 0)."""
