@@ -43,17 +43,27 @@ RUNS: dict[str, float | None] = {
     "mt_rattle_td4_200": 0.2,
     "mt_rattle_td4_220": 0.2,
 }
+# variants run with overrides: name -> (shipped scenario, sim time (s), overrides). Smoothed contact
+# takes the plain-RK4 kernel (kernel.advance_plain), which no shipped scenario uses as shipped.
+VARIANTS: dict[str, tuple[str, float, dict[str, object]]] = {
+    "mt_rattle_3rd_overdrive@smoothed": ("mt_rattle_3rd_overdrive", 0.3, {"run.contact": "smoothed"}),
+    "gear_pair_nc@smoothed": ("gear_pair_nc", 0.02, {"run.contact": "smoothed"}),
+}
 
 
 def scenario_digest(name: str, work: Path) -> dict[str, str]:
-    """sha256 per topic of the ``simulate`` bag of scenario ``name`` (RUNS duration)."""
+    """sha256 per topic of the ``simulate`` bag of scenario or variant ``name`` (its duration)."""
     from transmission_sim.bag import BagReader
     from transmission_sim.model import load_scenario
     from transmission_sim.simulate import simulate
 
-    path = SCENARIOS / f"{name}.yaml"
-    duration = RUNS[name]
-    overrides = {} if duration is None else {"run.duration_s": duration}
+    if name in VARIANTS:
+        base, duration, extra = VARIANTS[name]
+        overrides = {"run.duration_s": duration, **extra}
+    else:
+        base, duration = name, RUNS[name]
+        overrides = {} if duration is None else {"run.duration_s": duration}
+    path = SCENARIOS / f"{base}.yaml"
     scenario = load_scenario(path, overrides=overrides)
     out = work / name
     simulate(scenario, out, overrides=overrides)
@@ -73,8 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--write", type=Path, help="write the digests as JSON to this file")
     p.add_argument("--check", type=Path, help="compare with the digests in this JSON file")
     a = p.parse_args(argv)
-    names = a.names or sorted(RUNS)
-    unknown = [n for n in names if n not in RUNS]
+    names = a.names or sorted(RUNS) + sorted(VARIANTS)
+    unknown = [n for n in names if n not in RUNS and n not in VARIANTS]
     if unknown:
         print(f"simulate_digests: unknown scenario(s) {', '.join(unknown)}", file=sys.stderr)
         return 2
@@ -86,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         result = {n: scenario_digest(n, Path(tmp)) for n in names}
     if a.write:
-        a.write.write_text(json.dumps({"runs_s": {n: RUNS[n] for n in names}, "digests": result}, indent=1) + "\n")
+        a.write.write_text(json.dumps({"runs_s": {n: RUNS[n] if n in RUNS else VARIANTS[n][1] for n in names},
+                                             "digests": result}, indent=1) + "\n")
     bad = 0
     if a.check:
         ref = json.loads(a.check.read_text())["digests"]

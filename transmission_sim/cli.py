@@ -79,11 +79,12 @@ def cmd_modes(args: argparse.Namespace) -> int:
     return 0
 
 
-def _compile_notice() -> None:
-    """One line on stderr before a command that will JIT-compile for a minute or more."""
+def _compile_notice(scenario) -> None:
+    """One line on stderr before a command that will JIT-compile the kernels of ``scenario``."""
+    from transmission_sim.model import compile_scenario
     from transmission_sim.model.jit_cache import COMPILE_NOTICE, kernels_cached
 
-    if not kernels_cached():
+    if not kernels_cached(compile_scenario(scenario)):
         print(f"transmission-sim: {COMPILE_NOTICE}", file=sys.stderr, flush=True)
 
 
@@ -95,7 +96,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists():
         raise FileExistsError(f"{out}: output already exists; choose a new --out")
-    _compile_notice()
+    _compile_notice(scenario)
     summary = simulate(scenario, out, overrides=_overrides(args))
     print(f"steps            {summary.steps}\nsim time         {summary.sim_time_s:.3f} s\n"
           f"wall time        {summary.wall_time_s:.3f} s\nreal-time factor {summary.real_time_factor:.3f}\n"
@@ -113,7 +114,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from transmission_sim.model.setup import build_housing
 
     build_housing(scenario, compile_scenario(scenario))  # FRF errors (file, item) before any node starts: exit 2
-    _compile_notice()
+    _compile_notice(scenario)
     try:
         summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
                             domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,

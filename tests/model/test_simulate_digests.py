@@ -1,7 +1,9 @@
 """Every shipped scenario's ``simulate`` bag is bitwise what the code gave before the kernel
 refactoring of issue 20 (digests written by ``tools/simulate_digests.py`` from that code, in
 ``data/simulate_digests.json``). A change meant to be a pure restructuring must keep every digest;
-a change of the physics must rewrite the file on purpose and say why in its commit."""
+a change of the physics must rewrite the file on purpose and say why in its commit. The
+``@smoothed`` variants (smoothed contact: the plain-RK4 kernel) were recorded from the same old
+commit, eefdcb3, in a worktree."""
 
 from __future__ import annotations
 
@@ -23,8 +25,9 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]  # the bag writer needs the bui
 
 def test_every_shipped_scenario_has_a_reference():
     shipped = sorted(f.stem for f in (ROOT / "config" / "scenarios").glob("*.yaml"))
-    assert sorted(REF["digests"]) == shipped == sorted(digests.RUNS)
-    assert REF["runs_s"] == digests.RUNS
+    assert shipped == sorted(digests.RUNS)
+    assert sorted(REF["digests"]) == sorted([*digests.RUNS, *digests.VARIANTS])
+    assert REF["runs_s"] == {**digests.RUNS, **{n: v[1] for n, v in digests.VARIANTS.items()}}
 
 
 @pytest.mark.parametrize("name", sorted(REF["digests"]))

@@ -10,7 +10,8 @@ its element module (``elements/*.py``: the ``*_`` column constants and ``pack()`
 - :class:`Modes` ``md``: the exact-form modes, frozen during an RK4 step (int64);
 - :class:`ElementStates` ``fs``: element states held between steps (float64);
 - :class:`StepInputs` ``inp``: the step's held inputs;
-- :class:`Scratch` ``sc``: work arrays of the locked-clutch solve.
+- :class:`Scratch` ``sc``: work arrays of a step (RK4 stages, the locked-clutch solve, the latest
+  element outputs).
 """
 
 from __future__ import annotations
@@ -114,14 +115,41 @@ class StepInputs(NamedTuple):
     u: np.ndarray                # actuator vector (actuation.py, U_* in codes.py)
 
 
-class Scratch(NamedTuple):
-    """Work arrays of the locked friction solve (kernel._friction)."""
+# rows of Scratch.rk (state-sized work of one RK4 step, kernel._stages_of)
+RK_K1 = 0   # f(y) at the step start
+RK_K2 = 1
+RK_K3 = 2
+RK_K4 = 3
+RK_YT = 4   # state of the inner stage being evaluated
+RK_Y1 = 5   # end state of the trial step
+RK_F1 = 6   # f(y1)
+RK_ROWS = 7
+# rows of Scratch.mf (mesh forces, N) and Scratch.ft (friction torques, N m) of those evaluations
+AT_Y = 0    # with k1
+AT_Y1 = 1   # with f1
+AT_STAGE = 2
+# rows of Scratch.nl (speed/angle couplings at the latest evaluation)
+NL_T = 0    # transmitted torque (N m)
+NL_LOSS = 1  # loss power (W)
 
+
+class Scratch(NamedTuple):
+    """Work arrays of one exchange step: the RK4 stages, the locked friction solve
+    (kernel._friction) and the element outputs of the latest right-hand-side evaluation (read by
+    kernel.coupling_outputs). Allocated once per Simulator: a step allocates nothing."""
+
+    rk: np.ndarray               # (RK_ROWS, 2 n) RK_* rows
+    mf: np.ndarray               # (3, max(n_mesh, 1)) mesh force F (N), AT_* rows
+    ft: np.ndarray               # (3, max(n_fc, 1)) friction torque (N m), AT_* rows
+    nl: np.ndarray               # (2, max(n_nl, 1)) NL_T, NL_LOSS of each nl row
+    ev: np.ndarray               # (3,) int64: EVENT_* kind, row, new mode of the event located
     lk_idx: np.ndarray           # (max(n_fc, 1),) int64 locked rows
     lk_a: np.ndarray             # (max(n_fc, 1)**2,) the matrix A, row-major
     lk_r: np.ndarray             # (max(n_fc, 1),) right-hand side, then lambda
 
     @classmethod
-    def for_rows(cls, n_fc: int) -> Scratch:
+    def for_model(cls, n_bodies: int, n_mesh: int, n_fc: int, n_nl: int) -> Scratch:
         k = max(n_fc, 1)
-        return cls(np.zeros(k, dtype=np.int64), np.zeros(k * k), np.zeros(k))
+        return cls(np.zeros((RK_ROWS, 2 * n_bodies)), np.zeros((3, max(n_mesh, 1))), np.zeros((3, k)),
+                   np.zeros((2, max(n_nl, 1))), np.zeros(3, dtype=np.int64),
+                   np.zeros(k, dtype=np.int64), np.zeros(k * k), np.zeros(k))  # fmt: skip

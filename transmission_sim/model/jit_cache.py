@@ -16,11 +16,22 @@ COMPILE_NOTICE = ("compiling the numba kernels (once per checkout and model/ edi
                   "2-vCPU VM; cached afterwards)")  # fmt: skip
 
 
-def kernels_cached() -> bool:
-    """True if the cache index of the stepping and output kernels exists (True if it cannot tell)."""
-    from .kernel import advance, coupling_outputs
+def kernels_cached(cm) -> bool:
+    """True if numba's cache holds the stepping and output kernels that the compiled model ``cm``
+    runs on (``kernel.integrator_for``: the fast or the full right-hand side), True if it cannot
+    tell."""
+    from .kernel import coupling_outputs, integrator_for
 
+    advance, _ = integrator_for(cm.kernel_args())
     try:
-        return all(Path(f._cache._cache_file._index_path).exists() for f in (advance, coupling_outputs))
+        return all(_in_cache(f) for f in (advance, coupling_outputs))
     except AttributeError:  # another numba layout: do not claim a compile
         return True
+
+
+def _in_cache(dispatcher) -> bool:
+    """Whether the cache index holds an entry of this function (closure contents included: the
+    instances of one factory share an index file)."""
+    cache = dispatcher._cache
+    key = cache._index_key(None, dispatcher.targetctx.codegen())[1:]
+    return any(k[1:] == key for k in cache._cache_file._load_index())

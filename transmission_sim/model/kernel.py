@@ -1,4 +1,5 @@
-"""Numba kernels: right-hand side, fixed-step RK4 and one exchange step (:func:`advance`).
+"""Numba kernels: right-hand side, fixed-step RK4 and one exchange step (:func:`advance_fast`,
+:func:`advance_full`, :func:`advance_plain`; :func:`integrator_for` picks the one of a model).
 
 Pure functions over the flat arrays of :class:`~transmission_sim.model.compile.CompiledModel`
 (passed as the named record ``m = cm.kernel_args()``, ``arrays.ModelArrays``); no mutable globals,
@@ -7,6 +8,13 @@ column by its owner's constant (``MESH_K``, ``elements/gear_mesh.py``), every ki
 by its name in ``codes.py``; each element family's torque and loss come from one law in its module
 (``shaft_law``, ``clutch_damper_law``, ``clearance_law`` (meshes, backlash, dogs), ``load_law``,
 ``viscous_law``, ``nl_torque``), called by the right-hand side and by :func:`coupling_outputs`.
+
+Structure: two bodies of the right-hand side (``_rhs_fast``: shafts, clutch dampers, meshes,
+drags, loads, backlash, the seed 003 / 004 element set; ``_rhs_full``: also nl elements, friction
+rows, planetary carriers and oil films); classical RK4 written once (:func:`_stages_of`) and
+instantiated per body; one exchange step with event location written once (:func:`_advance_of`)
+and instantiated per RK4. A driveline compiles only the instance it runs on (cold start of the
+default scenario about 19 s on a 2-vCPU AMD EPYC VM, of a DCT one about the same again).
 
 State ``y = [theta_0 .. theta_{n-1}, omega_0 .. omega_{n-1}]`` (rad, rad/s), model body order;
 body index -1 is the housing (``ground``: angle and speed 0). Equations of motion:
@@ -25,7 +33,8 @@ Argument records (named tuples, ``arrays.py``, so that the signatures stay short
 - ``fs`` float64 element states (:class:`~transmission_sim.model.arrays.ElementStates`): friction
   capacity (N m) for the step, dog-gap centre (rad) of each backlash row, time in cone contact (s);
 - ``inp`` the step's inputs (:class:`~transmission_sim.model.arrays.StepInputs`);
-- ``sc`` scratch of the locked-clutch solve (:class:`~transmission_sim.model.arrays.Scratch`).
+- ``sc`` work arrays of a step (:class:`~transmission_sim.model.arrays.Scratch`): the RK4 stages,
+  the locked-clutch solve, the element outputs of the latest evaluation.
 
 Exact forms (meshes with ``contact: exact``, clutch dampers with ``form: exact``, torsional
 backlash and dogs, friction clutches): the piecewise state of each such element is a *mode*
@@ -57,6 +66,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .arrays import AT_STAGE, AT_Y, AT_Y1, NL_LOSS, NL_T, RK_F1, RK_K1, RK_K2, RK_K3, RK_K4, RK_Y1, RK_YT
 from .codes import (
     BODY_A,
     BODY_B,
@@ -131,7 +141,7 @@ from .elements.synchronizer import (
 )
 from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB
 
-__all__ = ["MAX_EVENTS", "advance", "coupling_outputs", "init_modes", "refresh_modes", "rhs"]
+__all__ = ["MAX_EVENTS", "advance_fast", "advance_full", "advance_plain", "coupling_outputs", "init_modes", "integrator_for"]
 
 MAX_EVENTS = 8
 
@@ -236,40 +246,14 @@ def _backlash_active(bl_sync, sy_phase, j):
     return s < 0 or sy_phase[s] == SYNC_ENGAGED
 
 
-@njit(cache=True, _nrt=False)
-def rhs(y, dy, mf, ft, md, fs, inp, m, sc):
-    """dy = f(y); also writes the mesh force F (N) of every mesh into ``mf`` and the torque of
-    every friction row (N m, transmitted from body_a) into ``ft``."""
-    _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc)
-
-
-@njit(cache=True, _nrt=False)
-def rhs_fast(y, dy, mf, ft, md, fs, inp, m, sc):  # noqa: ARG001 - same signature as rhs
-    """:func:`rhs` of a driveline without nl elements, friction rows, carriers or oil films."""
-    _rhs_fast(y, dy, mf, md, fs, inp, m)
-
-
 @njit(cache=True, inline="always")
-def _rhs_of(fast, y, dy, mf, ft, md, fs, inp, m, sc):
-    """:func:`rhs_fast` or :func:`rhs` (plain calls: only the hot loops inline a body)."""
-    if fast:
-        rhs_fast(y, dy, mf, ft, md, fs, inp, m, sc)
-    else:
-        rhs(y, dy, mf, ft, md, fs, inp, m, sc)
+def _rhs_fast(y, dy, mf, ft, md, fs, inp, m, sc):  # noqa: ARG001 - same signature as _rhs_full
+    """dy = f(y) of a driveline without nl elements, friction rows, planetary carriers or oil films
+    (the seed 003 / 004 element set); also the mesh forces F (N) into ``mf``.
 
-
-@njit(cache=True, inline="always")
-def _rhs_fast(y, dy, mf, md, fs, inp, m):
-    """:func:`rhs` of a driveline without nl elements, friction rows, planetary carriers or oil
-    films (the seed 003 / 004 element set).
-
-    Two bodies of the right-hand side, each numba-inlined only into its own hot loop: ``_rhs_full``
-    in ``_rk4``, this one in ``_rk4_fast`` and the plain-RK4 path of ``advance``. The nl and
-    friction sections in the same body cost drivelines that have none of them 40-60 % of their
-    speed (measured). The hot functions (``rhs``, ``rhs_fast``, ``_rk4``, ``_rk4_fast``,
-    ``_find_event``, ``_integrate``) are compiled with ``_nrt=False`` (no reference counting: they
-    allocate nothing), so a call passes its ~50 arrays without a reference-count update each; with
-    the updates, perf showed them at two thirds of the kernel's time."""
+    One of the two bodies of the right-hand side; each is numba-inlined once, into its own
+    :func:`_stages_of` instance (the nl and friction sections in one body cost drivelines that have
+    none of them 40-60 % of their speed, measured)."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, False)
     inv_inertia = m.inv_inertia
     n = inv_inertia.shape[0]
@@ -279,16 +263,20 @@ def _rhs_fast(y, dy, mf, md, fs, inp, m):
 
 @njit(cache=True, inline="always")
 def _rhs_full(y, dy, mf, ft, md, fs, inp, m, sc):
-    """:func:`rhs` for any driveline: the common terms, the nl couplings and the friction rows."""
+    """dy = f(y) of any driveline: the common terms, the nl couplings and the friction rows; also
+    the mesh forces F (N) into ``mf``, the friction torques (N m, transmitted from body_a) into
+    ``ft`` and each nl row's torque and loss into ``sc.nl``."""
     _rhs_terms(y, dy, mf, md, fs, inp, m, True)
-    nl_kind, nl_body, nl_par = m.nl_kind, m.nl_body, m.nl_par
+    nl_kind, nl_body, nl_par, nl_out = m.nl_kind, m.nl_body, m.nl_par, sc.nl
     u = inp.u
     n = m.inv_inertia.shape[0]
     # speed/angle couplings (elements/nl_dispatch.py)
     for j in range(nl_kind.shape[0]):
         a = nl_body[j, BODY_A]
         b = nl_body[j, BODY_B]
-        t, _ = nl_torque(nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), nl_par[j], u)
+        t, loss = nl_torque(nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), nl_par[j], u)
+        nl_out[NL_T, j] = t
+        nl_out[NL_LOSS, j] = loss
         if a >= 0:
             dy[n + a] -= t
         if b >= 0:
@@ -535,9 +523,10 @@ def _engage_dogs(y, s, md, fs, m):
 
 
 @njit(cache=True)
-def _lock(y, j, dy, mf, ft, md, fs, inp, m, sc):
-    """Slip of friction row ``j`` reached zero: lock it if the holding torque fits the capacity
-    (speeds set to their momentum-conserving common value), else reverse the slip."""
+def _lock(y, j, md, m):
+    """Slip of friction row ``j`` reached zero: lock it, the two speeds set to their common,
+    momentum-conserving value (the caller then checks that the holding torque fits the capacity,
+    :func:`_release_if_over`)."""
     n = m.inv_inertia.shape[0]
     a = m.fc_body[j, BODY_A]
     b = m.fc_body[j, BODY_B]
@@ -552,18 +541,25 @@ def _lock(y, j, dy, mf, ft, md, fs, inp, m, sc):
     elif b >= 0:
         y[n + b] = 0.0
     md.fc_mode[j] = FRICTION_LOCKED
-    rhs(y, dy, mf, ft, md, fs, inp, m, sc)
-    t = ft[j]
-    if abs(t) > fs.fc_cap[j]:
-        md.fc_mode[j] = 1 if t > 0.0 else -1
 
 
 @njit(cache=True)
-def refresh_modes(y, dy, mf, ft, md, fs, inp, m, sc, step_s):
+def _release_if_over(j, ft, md, fs):
+    """A locked friction row ``j`` whose holding torque ``ft[j]`` exceeds its capacity slips in
+    the torque's direction; True if it was released."""
+    t = ft[j]
+    if abs(t) > fs.fc_cap[j]:
+        md.fc_mode[j] = 1 if t > 0.0 else -1
+        return True
+    return False
+
+
+@njit(cache=True)
+def _refresh_inputs(y, md, fs, inp, m, step_s):
     """Start of a step of ``step_s`` (s): synchronizer phases and friction capacities from the held
-    inputs ``u``, then the friction modes made consistent (slip sign; locked rows that cannot hold
-    break away). A cone's axial force rises linearly over its ``cone_force_rise_s`` from the
-    first step in contact (held per step)."""
+    inputs ``u``, then the slip sign of each friction row (a row at zero slip tries to hold;
+    ``settle`` of :func:`_advance_of` releases those that cannot). A cone's axial force rises
+    linearly over its ``cone_force_rise_s`` from the first step in contact (held per step)."""
     u = inp.u
     n = m.inv_inertia.shape[0]
     for s in range(m.sy_int.shape[0]):
@@ -607,19 +603,6 @@ def refresh_modes(y, dy, mf, ft, md, fs, inp, m, sc, step_s):
                 md.fc_mode[j] = _sign(w)
             elif w == 0.0:
                 md.fc_mode[j] = FRICTION_LOCKED  # try to hold; released below if it cannot
-    for _ in range(m.fc_body.shape[0] + 1):
-        rhs(y, dy, mf, ft, md, fs, inp, m, sc)
-        worst = -1
-        excess = 0.0
-        for j in range(m.fc_body.shape[0]):
-            if md.fc_mode[j] == FRICTION_LOCKED:
-                e = abs(ft[j]) - fs.fc_cap[j]
-                if e > excess:
-                    excess = e
-                    worst = j
-        if worst < 0:
-            break
-        md.fc_mode[worst] = 1 if ft[worst] > 0.0 else -1
 
 
 @njit(cache=True, inline="always")
@@ -658,59 +641,55 @@ def hermite_root(g0, v0, g1, v1):
     return hi
 
 
-@njit(cache=True, _nrt=False)
-def _rk4(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
-    """One classical RK4 step of size hh from (y, k1 = f(y)) into y_out (kk: (4, ny) scratch;
-    y_out may be y)."""
-    ny = y.shape[0]
-    acc = kk[3]
-    for i in range(ny):
-        acc[i] = k1[i]
-    for stage in range(3):
-        c = 0.5 * hh if stage < 2 else hh
-        prev = k1 if stage == 0 else kk[stage - 1]
-        for i in range(ny):
-            yt[i] = y[i] + c * prev[i]
-        ks = kk[stage]
-        _rhs_full(yt, ks, mfs, fts, md, fs, inp, m, sc)
-        w = 2.0 if stage < 2 else 1.0
-        for i in range(ny):
-            acc[i] += w * ks[i]
-    sixth = hh / 6.0
-    for i in range(ny):
-        y_out[i] = y[i] + sixth * acc[i]
+# Stage numbers of _stages_of: np.int64, not int literals, so that numba compiles ``stages`` once
+# and not once per literal argument (it specialises on Literal[int] arguments: 3 x 4 s, measured)
+STAGE_K1 = np.int64(0)       # k1 = f(y)
+STAGE_K2 = np.int64(1)       # the first inner stage
+STAGE_K4 = np.int64(3)       # the last inner stage, then y_out
+STAGE_F1 = np.int64(4)       # f1 = f(y_out)
 
 
-@njit(cache=True, _nrt=False)
-def _rk4_fast(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
-    """:func:`_rk4` with ``_rhs_fast`` inlined instead of ``_rhs_full``."""
-    ny = y.shape[0]
-    acc = kk[3]
-    for i in range(ny):
-        acc[i] = k1[i]
-    for stage in range(3):
-        c = 0.5 * hh if stage < 2 else hh
-        prev = k1 if stage == 0 else kk[stage - 1]
-        for i in range(ny):
-            yt[i] = y[i] + c * prev[i]
-        ks = kk[stage]
-        _rhs_fast(yt, ks, mfs, md, fs, inp, m)
-        w = 2.0 if stage < 2 else 1.0
-        for i in range(ny):
-            acc[i] += w * ks[i]
-    sixth = hh / 6.0
-    for i in range(ny):
-        y_out[i] = y[i] + sixth * acc[i]
+def _stages_of(body, inline=False):
+    """The RK4 stages over one right-hand-side body (``_rhs_fast`` or ``_rhs_full``): classical RK4
+    is written once, here, and compiled once per body, the body inlined at its one call site
+    (``inline``: the stages themselves are inlined into their caller, :func:`advance_plain`).
+
+    ``stages(first, last, hh, y, y_out, md, fs, inp, m, sc)`` evaluates stages ``first..last`` of
+    one step of ``hh`` (s) from ``y`` on the rows of ``sc.rk`` (``arrays.RK_*``): stage 0 is
+    k1 = f(y) (mesh forces and friction torques into row ``AT_Y`` of ``sc.mf`` / ``sc.ft``),
+    stages 1-3 are k2 = f(y + hh/2 k1), k3 = f(y + hh/2 k2), k4 = f(y + hh k3), after which
+    ``y_out = y + hh/6 (k1 + 2 k2 + 2 k3 + k4)`` (``y_out`` may be ``y``), and stage 4 is
+    f1 = f(y_out) (row ``AT_Y1``). ``(STAGE_K1, STAGE_K1)`` is one evaluation of the right-hand side;
+    ``(STAGE_K2, STAGE_F1)`` a step from a known k1 with its end derivative (the next step's k1)."""
+
+    @njit(cache=True, **({"inline": "always"} if inline else {"_nrt": False}))
+    def stages(first, last, hh, y, y_out, md, fs, inp, m, sc):
+        rk, mfw, ftw = sc.rk, sc.mf, sc.ft
+        k1, k2, k3, k4, yt, f1 = rk[RK_K1], rk[RK_K2], rk[RK_K3], rk[RK_K4], rk[RK_YT], rk[RK_F1]
+        ny = y.shape[0]
+        for stage in range(first, last + 1):
+            if stage == 0:
+                at, ks, mf, ft = y, k1, mfw[AT_Y], ftw[AT_Y]
+            elif stage == 4:
+                at, ks, mf, ft = y_out, f1, mfw[AT_Y1], ftw[AT_Y1]
+            else:
+                c = 0.5 * hh if stage < 3 else hh
+                prev = k1 if stage == 1 else (k2 if stage == 2 else k3)
+                for i in range(ny):
+                    yt[i] = y[i] + c * prev[i]
+                at, ks, mf, ft = yt, (k2 if stage == 1 else (k3 if stage == 2 else k4)), mfw[AT_STAGE], ftw[AT_STAGE]
+            body(at, ks, mf, ft, md, fs, inp, m, sc)
+            if stage == 3:
+                sixth = hh / 6.0
+                for i in range(ny):
+                    y_out[i] = y[i] + sixth * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i])
+
+    return stages
 
 
-@njit(cache=True, inline="always")
-def _rk4_of(fast, y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc):
-    """:func:`_rk4_fast` or :func:`_rk4`: two copies of one RK4 step that differ only in the
-    right-hand-side body they inline (``_rhs_fast`` / ``_rhs_full``, see ``_rhs_fast``)."""
-    if fast:
-        _rk4_fast(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc)
-    else:
-        _rk4(y, k1, hh, y_out, kk, yt, mfs, fts, md, fs, inp, m, sc)
+_stages_fast = _stages_of(_rhs_fast)
+_stages_full = _stages_of(_rhs_full)
+_stages_plain = _stages_of(_rhs_fast, inline=True)
 
 
 @njit(cache=True, inline="always")
@@ -855,8 +834,9 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
 
 
 @njit(cache=True)
-def _apply_event(y, ev, k1, mf0, ft0, md, fs, inp, m, sc):
-    """Switch the mode named by ``ev`` at state ``y``."""
+def _apply_event(y, ev, md, fs, inp, m):
+    """Switch the mode named by ``ev`` at state ``y``. Returns True when a friction row was locked
+    (its holding torque is then checked against its capacity, :func:`_release_if_over`)."""
     kind = ev[0]
     j = ev[1]
     if kind == EVENT_MESH_CONTACT:
@@ -869,166 +849,166 @@ def _apply_event(y, ev, k1, mf0, ft0, md, fs, inp, m, sc):
         md.bl_mode[j] = ev[2]
     elif kind == EVENT_SLIP_ZERO:
         s = m.fc_sync[j]
-        if s >= 0:  # speeds matched: the blocker ring releases the sleeve, the cone opens
-            md.sy_phase[s] = SYNC_FREE_FLY
-            fs.fc_cap[j] = 0.0
-            md.fc_mode[j] = -md.fc_mode[j]
-            if m.sy_int[s, SY_SIDE] * inp.u[m.sy_int[s, SY_U]] >= m.sy_par[s, SY_DOG_M]:
-                _engage_dogs(y, s, md, fs, m)
-        else:
-            _lock(y, j, k1, mf0, ft0, md, fs, inp, m, sc)
+        if s < 0:
+            _lock(y, j, md, m)
+            return True
+        # speeds matched: the blocker ring releases the sleeve, the cone opens
+        md.sy_phase[s] = SYNC_FREE_FLY
+        fs.fc_cap[j] = 0.0
+        md.fc_mode[j] = -md.fc_mode[j]
+        if m.sy_int[s, SY_SIDE] * inp.u[m.sy_int[s, SY_U]] >= m.sy_par[s, SY_DOG_M]:
+            _engage_dogs(y, s, md, fs, m)
     else:  # EVENT_BREAK_AWAY
         md.fc_mode[j] = ev[2]
+    return False
 
 
-@njit(cache=True)
-def advance(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force, ev_count):
-    """Integrate one exchange step of ``n_sub`` RK4 substeps of ``h`` (s), in place on ``y``.
+def _advance_of(stages):
+    """:func:`advance_fast` / :func:`advance_full`: one exchange step over one ``stages`` instance
+    (written once, compiled per right-hand-side body, so a driveline compiles only its own)."""
 
-    Starts with :func:`refresh_modes` (the step's inputs ``inp``). Mesh sample ``q`` (rows of the
-    ``out_*`` buffers, shape (n_sub // sub_per_sample, n_meshes)) is taken at the start of substep
-    ``q * sub_per_sample``, i.e. at ``t_step_start + q * sample_period``. The modes in ``md`` and the
-    element states in ``fs`` are updated in place. Returns the number of mode switches located;
-    ``ev_count`` (int64, ``codes.N_EVENT_COUNTS``) accumulates them by ``EVENT_*`` kind
-    (``_find_event``; ``EVENT_MAX_EVENTS``: substeps that hit ``MAX_EVENTS``).
-    """
-    n = m.inv_inertia.shape[0]
-    ny = 2 * n
-    nm = m.mesh_body.shape[0]
-    nf = m.fc_body.shape[0]
-    work = np.empty((8, ny))
-    mfw = np.empty((3, max(nm, 1)))
-    ftw = np.zeros((3, max(nf, 1)))
-    ev = np.zeros(3, dtype=np.int64)
-    refresh_modes(y, work[0], mfw[0], ftw[0], md, fs, inp, m, sc, n_sub * h)
-    # no friction rows, nl elements, carriers or oil films: _rhs_fast
-    fast = nf == 0 and m.nl_kind.shape[0] == 0 and m.mesh_oil[:, OIL_ON].sum() == 0.0
-    for j in range(nm):
-        if m.mesh_body[j, MESH_BODY_C] >= 0:
-            fast = False
-    exact = not fast
-    for j in range(nm):
-        if m.mesh_exact[j]:
-            exact = True
-    for j in range(m.clutch_exact.shape[0]):
-        if m.clutch_exact[j]:
-            exact = True
-    for j in range(m.bl_exact.shape[0]):
-        if m.bl_exact[j]:
-            exact = True
-    return _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force,
-                      ev_count, fast, exact, work, mfw, ftw, ev)
+    @njit(cache=True, _nrt=False)
+    def settle(y, md, fs, inp, m, sc):
+        """Locked friction rows that cannot hold at the step start break away, the worst first."""
+        ft0 = sc.ft[AT_Y]
+        nf = m.fc_body.shape[0]
+        for _ in range(nf + 1):
+            stages(STAGE_K1, STAGE_K1, 0.0, y, y, md, fs, inp, m, sc)
+            worst = -1
+            excess = 0.0
+            for j in range(nf):
+                if md.fc_mode[j] == FRICTION_LOCKED:
+                    e = abs(ft0[j]) - fs.fc_cap[j]
+                    if e > excess:
+                        excess = e
+                        worst = j
+            if worst < 0:
+                break
+            md.fc_mode[worst] = 1 if ft0[worst] > 0.0 else -1
+
+    @njit(cache=True, _nrt=False)
+    def advance(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                out_force, ev_count):
+        """Integrate one exchange step of ``n_sub`` RK4 substeps of ``h`` (s), in place on ``y``
+        (``step_s``: the step's length, s; ``n_sub`` 0 only refreshes the modes and evaluates f(y)).
+
+        Starts with the step's inputs ``inp`` (:func:`_refresh_inputs`, then ``settle``). Each
+        substep is a trial RK4 step from (y, k1) to y1 with f1 = f(y1) (the next k1). With
+        ``exact`` (some element has a piecewise mode), a mode switch inside the trial is located
+        (:func:`_find_event`), the step is redone up to it, the mode switched and the rest of the
+        substep integrated (at most ``MAX_EVENTS`` switches per substep). Mesh sample ``q`` (rows
+        of the ``out_*`` buffers, shape (n_sub // sub_per_sample, n_meshes)) is taken at the start
+        of substep ``q * sub_per_sample``. ``md``, ``fs`` are updated in place; afterwards
+        ``sc.rk[RK_K1]``, ``sc.mf[AT_Y]``, ``sc.ft[AT_Y]`` and ``sc.nl`` hold f(y) and the element
+        outputs at the end state (read by :func:`coupling_outputs`). Returns the number of mode
+        switches located; ``ev_count`` (int64, ``codes.N_EVENT_COUNTS``) accumulates them by
+        ``EVENT_*`` kind (``EVENT_MAX_EVENTS``: substeps that hit ``MAX_EVENTS``).
+
+        Compiled without numba's reference counting (``_nrt=False``, it allocates nothing): with
+        it, the record arguments of the calls per substep cost more reference-count updates than
+        the right-hand side itself (perf, seed 004 model: 164 -> 73 us per 1 ms step)."""
+        _refresh_inputs(y, md, fs, inp, m, step_s)
+        if m.fc_body.shape[0] > 0:
+            settle(y, md, fs, inp, m, sc)
+        n = m.inv_inertia.shape[0]
+        ny = 2 * n
+        nm = m.mesh_body.shape[0]
+        nf = m.fc_body.shape[0]
+        rk, ev = sc.rk, sc.ev
+        k1, y1, f1 = rk[RK_K1], rk[RK_Y1], rk[RK_F1]
+        mf0, mf1, ft0, ft1 = sc.mf[AT_Y], sc.mf[AT_Y1], sc.ft[AT_Y], sc.ft[AT_Y1]
+        n_events = 0
+        stages(STAGE_K1, STAGE_K1, 0.0, y, y, md, fs, inp, m, sc)  # k1 = f(y)
+        for i in range(n_sub):
+            if i % sub_per_sample == 0:
+                _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, m, n)
+            rem = h
+            nev = 0
+            while True:
+                stages(STAGE_K2, STAGE_F1, rem, y, y1, md, fs, inp, m, sc)  # trial step: y1, f1 = f(y1)
+                s = _find_event(y, k1, ft0, y1, f1, ft1, rem, md, fs, m, ev) if exact else 2.0
+                if s > 1.5 or nev >= MAX_EVENTS:
+                    for q in range(ny):
+                        y[q] = y1[q]
+                    if s <= 1.5:  # too many switches in one substep: accept the end state's modes
+                        ev_count[EVENT_MAX_EVENTS] += 1
+                        init_modes(y, md, fs, m)
+                        stages(STAGE_K1, STAGE_K1, 0.0, y, y, md, fs, inp, m, sc)
+                    else:
+                        for q in range(ny):
+                            k1[q] = f1[q]
+                        for q in range(nm):
+                            mf0[q] = mf1[q]
+                        for q in range(nf):
+                            ft0[q] = ft1[q]
+                    break
+                hs = s * rem
+                if hs > 0.0:
+                    stages(STAGE_K2, STAGE_K4, hs, y, y, md, fs, inp, m, sc)  # redo up to the switch, in place
+                locked = _apply_event(y, ev, md, fs, inp, m)
+                ev_count[ev[0]] += 1
+                nev += 1
+                n_events += 1
+                rem -= hs
+                stages(STAGE_K1, STAGE_K1, 0.0, y, y, md, fs, inp, m, sc)  # k1 in the new mode
+                if locked and _release_if_over(ev[1], ft0, md, fs):
+                    stages(STAGE_K1, STAGE_K1, 0.0, y, y, md, fs, inp, m, sc)
+                if rem <= 1e-12 * h:
+                    break
+        return n_events
+
+    return advance
+
+
+advance_fast = _advance_of(_stages_fast)
+advance_full = _advance_of(_stages_full)
 
 
 @njit(cache=True, _nrt=False)
-def _integrate(y, md, fs, n_sub, h, sub_per_sample, inp, m, sc, out_disp, out_vel, out_acc, out_force, ev_count,
-               fast, exact, work, mfw, ftw, ev):
-    """The substep loop of :func:`advance` on its scratch arrays (``work`` (8, ny), ``mfw`` (3, meshes),
-    ``ftw`` (3, friction rows), ``ev`` (3,)). Compiled without numba's reference counting
-    (``_nrt=False``: it allocates nothing): with it, the array arguments of the three calls per
-    substep cost more reference-count updates than the right-hand side itself (perf, seed 004 model:
-    advance 164 -> 73 us per 1 ms step of 100 substeps; dct_upshift_1_to_4 integrator alone
-    real-time factor 1.56 -> 5.76)."""
+def advance_plain(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                  out_force, ev_count):  # noqa: ARG001 - the signature of advance_fast
+    """:func:`advance_fast` of a driveline whose every element is smoothed (no mode can switch):
+    plain RK4 with the stages inlined into the substep loop (a call per substep cost the seed 004
+    model 15 % of its speed, measured), and f(y) at the end state as the last evaluation."""
+    _refresh_inputs(y, md, fs, inp, m, step_s)
     n = m.inv_inertia.shape[0]
-    ny = 2 * n
-    nm = m.mesh_body.shape[0]
-    nf = m.fc_body.shape[0]
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[4]
-    kk = work[1:5]  # k2, k3, k4 and the RK4 accumulator of _rk4
-    yt = work[5]
-    y1 = work[6]
-    f1 = work[7]
-    mf0 = mfw[0]
-    mf1 = mfw[1]
-    mfs = mfw[2]
-    ft0 = ftw[0]
-    ft1 = ftw[1]
-    fts = ftw[2]
-    n_events = 0
-    if not exact:
-        # plain RK4; the four stages share one inlined copy of the right-hand side
-        acc4 = k4
-        for i in range(n_sub):
-            for stage in range(4):
-                if stage == 0:
-                    for q in range(ny):
-                        yt[q] = y[q]
-                    ks = k1
-                else:
-                    c = 0.5 * h if stage < 3 else h
-                    prev = k1 if stage == 1 else (k2 if stage == 2 else k3)
-                    for q in range(ny):
-                        yt[q] = y[q] + c * prev[q]
-                    ks = k2 if stage == 1 else (k3 if stage == 2 else y1)
-                _rhs_fast(yt, ks, mf0 if stage == 0 else mfs, md, fs, inp, m)
-                if stage == 0:
-                    if i % sub_per_sample == 0:
-                        _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, m, n)
-                    for q in range(ny):
-                        acc4[q] = k1[q]
-                else:
-                    w = 2.0 if stage < 3 else 1.0
-                    for q in range(ny):
-                        acc4[q] += w * ks[q]
-            sixth = h / 6.0
-            for q in range(ny):
-                y[q] += sixth * acc4[q]
-        return 0
-    _rhs_of(fast, y, k1, mf0, ft0, md, fs, inp, m, sc)
-    for i in range(n_sub):
+    k1, y1, mf0 = sc.rk[RK_K1], sc.rk[RK_Y1], sc.mf[AT_Y]
+    for i in range(n_sub + 1):
+        _stages_plain(STAGE_K1, STAGE_K4 if i < n_sub else STAGE_K1, h, y, y1, md, fs, inp, m, sc)
+        if i == n_sub:
+            break
         if i % sub_per_sample == 0:
             _record(y, k1, mf0, i // sub_per_sample, out_disp, out_vel, out_acc, out_force, m, n)
-        rem = h
-        nev = 0
-        while True:
-            _rk4_of(fast, y, k1, rem, y1, kk, yt, mfs, fts, md, fs, inp, m, sc)
-            _rhs_of(fast, y1, f1, mf1, ft1, md, fs, inp, m, sc)
-            s = _find_event(y, k1, ft0, y1, f1, ft1, rem, md, fs, m, ev)
-            if s > 1.5 or nev >= MAX_EVENTS:
-                for q in range(ny):
-                    y[q] = y1[q]
-                if s <= 1.5:  # too many switches in one substep: accept the end state's modes
-                    ev_count[EVENT_MAX_EVENTS] += 1
-                    init_modes(y, md, fs, m)
-                    _rhs_of(fast, y, k1, mf0, ft0, md, fs, inp, m, sc)
-                else:
-                    for q in range(ny):
-                        k1[q] = f1[q]
-                    for q in range(nm):
-                        mf0[q] = mf1[q]
-                    for q in range(nf):
-                        ft0[q] = ft1[q]
-                break
-            hs = s * rem
-            if hs > 0.0:
-                _rk4_of(fast, y, k1, hs, y, kk, yt, mfs, fts, md, fs, inp, m, sc)
-            _apply_event(y, ev, k1, mf0, ft0, md, fs, inp, m, sc)
-            ev_count[ev[0]] += 1
-            nev += 1
-            n_events += 1
-            rem -= hs
-            _rhs_of(fast, y, k1, mf0, ft0, md, fs, inp, m, sc)
-            if rem <= 1e-12 * h:
-                break
-    return n_events
+        for q in range(2 * n):
+            y[q] = y1[q]
+    return 0
+
+
+def integrator_for(m) -> tuple:
+    """``(advance, exact)`` for the model arrays ``m``: :func:`advance_fast` for drivelines without
+    friction rows, nl elements, planetary carriers or oil films (:func:`advance_plain` if, besides,
+    every element is smoothed), else :func:`advance_full`; ``exact``: some element has a mode that
+    can switch. Each driveline compiles only the kernel it runs on."""
+    fast = (m.fc_body.shape[0] == 0 and m.nl_kind.shape[0] == 0 and float(m.mesh_oil[:, OIL_ON].sum()) == 0.0
+            and not np.any(m.mesh_body[:, MESH_BODY_C] >= 0))  # fmt: skip
+    exact = not fast or bool(np.any(m.mesh_exact) or np.any(m.clutch_exact) or np.any(m.bl_exact))
+    if not fast:
+        return advance_full, True
+    return (advance_fast if exact else advance_plain), exact
 
 
 @njit(cache=True)
 def coupling_outputs(y, md, fs, inp, m, sc, cmap, out_torque, out_loss):
-    """Transmitted torque T (N m) and loss power (W) of every coupling at state ``y`` (model order),
-    from the same laws as the right-hand side.
+    """Transmitted torque T (N m) and loss power (W) of every coupling at the end state ``y`` of the
+    :func:`advance_fast` / :func:`advance_full` call just made, from the same laws as the
+    right-hand side (mesh forces, friction torques and nl outputs of its final evaluation, ``sc``).
 
     Signs per docs/internal_api.md: T = -tau_a (mesh: r_a*F; drag/load: torque taken from the body;
     planetary set: torque on the sun; synchronizer: cone + dog torque from the gear to the shaft).
     """
     n = m.inv_inertia.shape[0]
-    dy = np.empty(2 * n)
-    mf = np.empty(max(m.mesh_body.shape[0], 1))
-    ft = np.zeros(max(m.fc_body.shape[0], 1))
-    rhs(y, dy, mf, ft, md, fs, inp, m, sc)  # mesh forces and friction torques (locked: constraint torques)
+    mf = sc.mf[AT_Y]  # mesh forces and friction torques (locked: constraint torques) at y
+    ft = sc.ft[AT_Y]
     for c in range(cmap.coupling_kind.shape[0]):
         kind = cmap.coupling_kind[c]
         j = cmap.coupling_local[c]
@@ -1060,10 +1040,8 @@ def coupling_outputs(y, md, fs, inp, m, sc, cmap, out_torque, out_loss):
         elif kind == KIND_LOAD:
             tq, loss = _load(m.load_par, j, y[n + m.load_body[j]])
         elif kind == KIND_NL:
-            a = m.nl_body[j, BODY_A]
-            b = m.nl_body[j, BODY_B]
-            tq, loss = nl_torque(m.nl_kind[j], _ang(y, a) - _ang(y, b), _spd(y, n, a), _spd(y, n, b), m.nl_par[j],
-                                 inp.u)  # fmt: skip
+            tq = sc.nl[NL_T, j]
+            loss = sc.nl[NL_LOSS, j]
         elif kind == KIND_BACKLASH or kind == KIND_SYNC:
             bj = j if kind == KIND_BACKLASH else m.sy_int[j, SY_BACKLASH_ROW]
             if kind == KIND_SYNC:

@@ -7,7 +7,7 @@ Order inside :meth:`Simulator.step` (step k, from t_k = k*exchange_step_s to t_{
                           sleeve positions, throttle, brake); a finite engine torque request
                           replaces the engine's mean torque for the step (000: recorded engine
                           torque replayed); synchronizer phases and friction modes are refreshed
-    2. integrate          N = exchange_step_s / substep_s fixed RK4 substeps (kernel.advance); the
+    2. integrate          N = exchange_step_s / substep_s fixed RK4 substeps (kernel.advance_fast or advance_full); the
                           engine torque is evaluated at every RK4 stage on the crank angle; exact
                           contact / stage switches are located inside substeps; mesh samples are
                           written at the start of every (N / samples_per_step)-th substep
@@ -26,7 +26,7 @@ import warnings
 
 import numpy as np
 
-from .arrays import ElementStates, Modes, Scratch, StepInputs
+from .arrays import AT_Y, RK_K1, ElementStates, Modes, Scratch, StepInputs
 from .codes import FRICTION_LOCKED, N_EVENT_COUNTS, U_TORQUE_REQUEST
 from .compile import CompiledModel
 from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
@@ -35,7 +35,7 @@ from .elements.torsional_backlash import BL_C, BL_K
 from .modal import linear_terms
 from .errors import ModelError
 from .actuation import Actuation
-from .kernel import advance, coupling_outputs, init_modes, refresh_modes, rhs
+from .kernel import coupling_outputs, init_modes, integrator_for
 from .signals import EngineInput, InitialState, StepOutput, TcuInput
 
 __all__ = ["Simulator", "step_counts"]
@@ -106,7 +106,8 @@ class Simulator:
         # time in cone contact
         self._md = Modes.zeros(nm, ncd, nbl, nfc, nsy)
         self._fs = ElementStates.zeros(nfc, nbl, nsy)
-        self._scratch = Scratch.for_rows(nfc)
+        self._scratch = Scratch.for_model(n, nm, nfc, cm.nl_kind.shape[0])
+        self._advance, self._exact = integrator_for(self._args)  # the kernel of this element set
         self.actuation = Actuation(cm)
         # mode switches located so far, by kind: mesh contact, clutch-damper stage, clutch-damper
         # direction, backlash / dog contact, slip reaching zero, break-away; substeps at MAX_EVENTS
@@ -188,12 +189,11 @@ class Simulator:
         fs = self._fs.copy()
         init_modes(y, md, fs, self._args)
         inp = self._inputs(engine, self.actuation.u)
-        dy = np.empty_like(y)
-        mf = np.empty(max(self.cm.n_meshes, 1))
-        ft = np.zeros(max(self.cm.fc_body.shape[0], 1))
-        refresh_modes(y, dy, mf, ft, md, fs, inp, self._args, self._scratch, self.exchange_step_s)
-        rhs(y, dy, mf, ft, md, fs, inp, self._args, self._scratch)
-        return dy, mf[: self.cm.n_meshes].copy()
+        sc = self._scratch
+        none = np.empty((0, max(self.cm.n_meshes, 1)))
+        self._advance(y.copy(), md, fs, 0, self.substep_s, self.exchange_step_s, 1, self._exact, inp, self._args, sc,
+                      none, none, none, none, np.zeros_like(self.event_counts))  # fmt: skip
+        return sc.rk[RK_K1].copy(), sc.mf[AT_Y][: self.cm.n_meshes].copy()
 
     def _inputs(self, engine: EngineInput, u: np.ndarray) -> StepInputs:
         """The kernel's inputs of one step: engine harmonics, and the mean torque replaced by a
@@ -222,9 +222,9 @@ class Simulator:
         md = self._md.copy()
         fs = self._fs.copy()
         inp = self._inputs(engine, u)
-        n_events = advance(
-            y, md, fs, self.substeps_per_step, self.substep_s, self.substeps_per_step // ns, inp, self._args,
-            self._scratch, disp, vel, acc, force, self.event_counts,
+        n_events = self._advance(
+            y, md, fs, self.substeps_per_step, self.substep_s, self.exchange_step_s, self.substeps_per_step // ns,
+            self._exact, inp, self._args, self._scratch, disp, vel, acc, force, self.event_counts,
         )  # fmt: skip
         if not np.all(np.isfinite(y)):
             self.actuation.u = u_prev
