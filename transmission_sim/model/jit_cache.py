@@ -12,8 +12,8 @@ from pathlib import Path
 
 __all__ = ["COMPILE_NOTICE", "kernels_cached"]
 
-COMPILE_NOTICE = ("compiling the numba kernels (once per checkout and model/ edit: about 1-2 min on a "
-                  "2-vCPU VM; cached afterwards)")  # fmt: skip
+COMPILE_NOTICE = ("compiling the numba kernels of this element set (once per checkout and model/ edit: "
+                  "about 20-40 s on a 2-vCPU VM; cached afterwards)")  # fmt: skip
 
 
 def kernels_cached(cm) -> bool:
@@ -30,8 +30,7 @@ def kernels_cached(cm) -> bool:
 
 
 def _in_cache(dispatcher) -> bool:
-    """Whether the cache index holds an entry of this function (closure contents included: the
-    instances of one factory share an index file)."""
+    """Whether the cache index holds an entry of this function's current source."""
     cache = dispatcher._cache
     key = cache._index_key(None, dispatcher.targetctx.codegen())[1:]
     return any(k[1:] == key for k in cache._cache_file._load_index())

@@ -662,7 +662,7 @@ def _stages_of(body, inline=False):
     f1 = f(y_out) (row ``AT_Y1``). ``(STAGE_K1, STAGE_K1)`` is one evaluation of the right-hand side;
     ``(STAGE_K2, STAGE_F1)`` a step from a known k1 with its end derivative (the next step's k1)."""
 
-    @njit(cache=True, **({"inline": "always"} if inline else {"_nrt": False}))
+    @njit(**({"inline": "always"} if inline else {"_nrt": False}))  # cached inside its callers (advance_*)
     def stages(first, last, hh, y, y_out, md, fs, inp, m, sc):
         rk, mfw, ftw = sc.rk, sc.mf, sc.ft
         k1, k2, k3, k4, yt, f1 = rk[RK_K1], rk[RK_K2], rk[RK_K3], rk[RK_K4], rk[RK_YT], rk[RK_F1]
@@ -865,9 +865,14 @@ def _apply_event(y, ev, md, fs, inp, m):
 
 def _advance_of(stages):
     """:func:`advance_fast` / :func:`advance_full`: one exchange step over one ``stages`` instance
-    (written once, compiled per right-hand-side body, so a driveline compiles only its own)."""
+    (written once, compiled per right-hand-side body, so a driveline compiles only its own).
 
-    @njit(cache=True, _nrt=False)
+    The closures here are not cached themselves: numba keys a closure's cache entry on a pickle of
+    its cell contents, and a pickled dispatcher holds a per-process UUID, so every process missed
+    (a warm start recompiled them: 11 s instead of 1). They are compiled into the module-level
+    entry points, which are cached and load without compiling anything."""
+
+    @njit(_nrt=False)
     def settle(y, md, fs, inp, m, sc):
         """Locked friction rows that cannot hold at the step start break away, the worst first."""
         ft0 = sc.ft[AT_Y]
@@ -886,7 +891,7 @@ def _advance_of(stages):
                 break
             md.fc_mode[worst] = 1 if ft0[worst] > 0.0 else -1
 
-    @njit(cache=True, _nrt=False)
+    @njit(_nrt=False)
     def advance(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
                 out_force, ev_count):
         """Integrate one exchange step of ``n_sub`` RK4 substeps of ``h`` (s), in place on ``y``
@@ -960,8 +965,24 @@ def _advance_of(stages):
     return advance
 
 
-advance_fast = _advance_of(_stages_fast)
-advance_full = _advance_of(_stages_full)
+_advance_fast = _advance_of(_stages_fast)
+_advance_full = _advance_of(_stages_full)
+
+
+@njit(cache=True, _nrt=False)
+def advance_fast(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                 out_force, ev_count):
+    """One exchange step on ``_rhs_fast`` (the ``advance`` of :func:`_advance_of`, documented there)."""
+    return _advance_fast(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                         out_force, ev_count)  # fmt: skip
+
+
+@njit(cache=True, _nrt=False)
+def advance_full(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                 out_force, ev_count):
+    """One exchange step on ``_rhs_full`` (the ``advance`` of :func:`_advance_of`, documented there)."""
+    return _advance_full(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
+                         out_force, ev_count)  # fmt: skip
 
 
 @njit(cache=True, _nrt=False)
