@@ -122,14 +122,26 @@ def cmd_run(args: argparse.Namespace) -> int:
                             foxglove_port=args.foxglove_port if args.foxglove else None)
     except RunError as err:
         print(f"transmission-sim: run failed: {err}", file=sys.stderr)
-        return 1
+        return err.code
     print(summary.to_text())
     return 130 if summary.interrupted else 0
+
+
+def _note_incomplete(bag: Path) -> None:
+    """One line on stderr when the bag's run did not complete (bag/run_end.py)."""
+    from transmission_sim.bag import BagReader
+    from transmission_sim.bag.run_end import incomplete_note
+
+    with BagReader(bag) as reader:
+        note = incomplete_note(reader.custom_data)
+    if note:
+        print(f"transmission-sim: note: {bag}: {note}", file=sys.stderr)
 
 
 def cmd_indices(args: argparse.Namespace) -> int:
     from transmission_sim.analysis import indices_from_bag
 
+    _note_incomplete(Path(args.bag))
     table = indices_from_bag(Path(args.bag), skip_s=args.skip)
     if not (args.shift_events or args.clunk):
         print(table.to_json() if args.json else table.to_text())
@@ -169,6 +181,7 @@ def cmd_tcu_import(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from transmission_sim.report import make_report
 
+    _note_incomplete(Path(args.bag))
     result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip)
     print(f"report           {result.out / 'summary.html'}\nfigures          {len(result.figures)} PNG")
     return 0

@@ -8,8 +8,11 @@ output in ``<out>.logs/<name>.log`` while running (moved to ``<out>/logs/`` at t
 
 Supervision: when the integrator finishes, the recorder closes the bag by itself once the last
 step has arrived; the other nodes are then stopped with SIGINT. When any node dies first, the run
-fails naming it, and the others get SIGINT, so the recorder finalizes what it has. SIGINT / SIGTERM
-to this process are forwarded the same way. Only processes started here are signalled, by PID.
+fails naming it, and the others get SIGINT (SIGKILL after ``NODE_STOP_WAIT_S``), so the recorder
+finalizes what it has; a recorder that ends before the last step fails the run too, and the bag
+says how many steps it holds (``bag/run_end.py``). SIGINT / SIGTERM to this process are forwarded
+the same way; if this process dies without a word (SIGKILL), every node gets SIGTERM from the
+kernel (PR_SET_PDEATHSIG). Only processes started here are signalled, by PID.
 
 DDS: every child gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (unless ``discovery="subnet"``)
 and the run's own ROS_DOMAIN_ID.
@@ -17,6 +20,7 @@ and the run's own ROS_DOMAIN_ID.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import shutil
@@ -28,7 +32,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from transmission_sim.bag import BagReader
+import yaml
+
+from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_KEY
 from transmission_sim.simulate import run_metadata
 from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
 
@@ -44,8 +50,35 @@ unlike SCHED_FIFO for the integrator (which starved tools that join later: the F
 no frame in 20 s), leaves a CPU share to ``topics``, ``echo`` and the bridge."""
 
 
+EXIT_FAILURE = 1
+EXIT_TIMEOUT = 3  # nodes/runtime.py: a lockstep timeout
+NODE_STOP_WAIT_S = 1.5
+"""How long the nodes (but the recorder) get to exit after SIGINT before SIGKILL: a node that is
+stopped (SIGSTOP) or hung must not hold the end of a failed run (the recorder gets 30 s to
+finalize the bag)."""
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
 class RunError(RuntimeError):
-    """A node failed or the run could not be completed; the message names the node."""
+    """A node failed or the run could not be completed; the message names the node. ``code`` is the
+    command's exit code: 3 for a lockstep timeout, else 1."""
+
+    def __init__(self, message: str, code: int = EXIT_FAILURE) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+def _die_with_launcher(launcher_pid: int) -> Any:
+    """``preexec_fn`` of a node: SIGTERM to the node when the launcher dies, even by SIGKILL
+    (PR_SET_PDEATHSIG; the nodes stop on SIGTERM as on SIGINT, the recorder finalizing its bag)."""
+
+    def arm() -> None:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+        if os.getppid() != launcher_pid:  # the launcher died before the line above
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    return arm
 
 
 @dataclass(frozen=True)
@@ -62,6 +95,8 @@ class RunSummary:
     realtime: dict[str, Any] = field(default_factory=dict)  # pacing counters of a realtime run
     failures: list[str] = field(default_factory=list)
     peak_rss_mb: dict[str, float] = field(default_factory=dict)
+    steps_recorded: int = 0  # steps in the bag whole (bag/run_end.py)
+    run_end: str = ""  # how the recorder ended: "complete", "stopped by SIGINT", ...
 
     def to_text(self) -> str:
         lines = [
@@ -73,6 +108,8 @@ class RunSummary:
             f"ROS_DOMAIN_ID    {self.domain_id}",
             f"bag              {self.bag_path}",
         ]
+        if self.run_end != COMPLETE:
+            lines.insert(0, f"run ended        {self.run_end or 'not recorded'}: {self.steps_recorded} steps recorded")
         lines += [f"  {topic:<26} {count} messages" for topic, count in sorted(self.message_counts.items())]
         if self.realtime:
             r = self.realtime
@@ -135,10 +172,12 @@ def node_command(name: str, scenario: Path, overrides: dict[str, Any], extra: di
     return cmd
 
 
-def _bag_counts(bag: Path) -> dict[str, int]:
-    """Messages per topic of a finalized bag (its metadata.yaml)."""
-    with BagReader(bag) as reader:
-        return {topic: count for topic, (_, count) in reader.topics().items()}
+def _bag_counts(bag: Path) -> tuple[dict[str, int], dict[str, str]]:
+    """Messages per topic and ``custom_data`` of a finalized bag, from its metadata.yaml (the
+    rosbag2 layout; opening the MCAP for this took half a second)."""
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    counts = {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info.get("topics_with_message_count", [])}
+    return counts, {str(k): str(v) for k, v in (info.get("custom_data") or {}).items()}
 
 
 def lower_priority(pid: int, nice: int) -> None:
@@ -231,7 +270,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
             files[name] = open(logs / f"{name}.log", "wb")
             procs[name] = subprocess.Popen(
                 node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),
-                stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
+                stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL,
+                preexec_fn=_die_with_launcher(os.getpid()))
             if not realtime and name != INTEGRATOR:
                 lower_priority(procs[name].pid, LOCKSTEP_HELPER_NICE)
             if name == "recorder":
@@ -261,10 +301,12 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
             if interrupted["signal"]:
                 break
             dead = [n for n, p in procs.items() if p.poll() is not None]
-            bad = [n for n in dead if procs[n].returncode != 0 or (n not in (INTEGRATOR, "recorder"))]
+            bad = [n for n in dead if procs[n].returncode != 0 or n not in (INTEGRATOR, "recorder")
+                   or (n == "recorder" and INTEGRATOR not in dead and not _bag_complete(out))]  # the rest is lost
             if bad:
                 for n in bad:
-                    failures.append(f"node {n} exited with code {procs[n].returncode} "
+                    early = " before the run was complete" if n == "recorder" else ""
+                    failures.append(f"node {n} exited with code {procs[n].returncode}{early} "
                                     f"(log {out / 'logs' / (n + '.log')}):\n    {_tail(logs / (n + '.log'))}")
                 break
             if INTEGRATOR in dead:
@@ -275,18 +317,18 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         if bridge is not None and bridge.poll() is None:
             bridge.send_signal(signal.SIGINT)
             _wait_proc(bridge, 10.0)
+        for name in reversed(NODE_ORDER):  # the recorder too: a run stopped early keeps what has arrived
+            p = procs.get(name)
+            if p is not None and p.poll() is None:
+                p.send_signal(signal.SIGINT if not _stopped(p.pid) else signal.SIGKILL)  # a stopped node cannot stop itself
+        deadline = time.monotonic() + NODE_STOP_WAIT_S
         for name in reversed(NODE_ORDER):
             p = procs.get(name)
             if p is not None and p.poll() is None and name != "recorder":
-                p.send_signal(signal.SIGINT)
-        for name in reversed(NODE_ORDER):
-            p = procs.get(name)
-            if p is not None and p.poll() is None and name != "recorder":
-                _wait_proc(p, 10.0)
+                _wait_proc(p, max(0.0, deadline - time.monotonic()))
         rec = procs.get("recorder")
         if rec is not None and rec.poll() is None:
-            rec.send_signal(signal.SIGINT)
-            _wait_proc(rec, 30.0)
+            _wait_proc(rec, 30.0)  # finalizing the bag
         for f in files.values():
             f.close()
         for s, h in old.items():
@@ -298,7 +340,12 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     with_housing = scenario.housing.frf is not None
     if rec is not None and rec.returncode not in (0, None) and not any("recorder" in f for f in failures):
         failures.append(f"node recorder exited with code {rec.returncode} (log {logs / 'recorder.log'})")
-    counts = _bag_counts(out) if (out / "metadata.yaml").exists() else {}
+    counts, custom = _bag_counts(out) if (out / "metadata.yaml").exists() else ({}, {})
+    recorded = int(custom.get(STEPS_RECORDED_KEY, counts.get("/driveline/state", 0)))
+    end = custom.get(RUN_END_KEY, "")
+    if counts and end != COMPLETE and not interrupted["signal"] and not failures:
+        failures.append(f"node recorder ended before the run was complete ({end or 'no run end recorded'}): "
+                        f"{recorded} of {n_steps} steps recorded (log {logs / 'recorder.log'})")
     integ = json.loads(summary_file.read_text()) if summary_file.exists() else {}
     summary = RunSummary(
         steps=int(integ.get("steps", counts.get("/driveline/state", 0))),
@@ -309,12 +356,31 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         realtime={k: integ[k] for k in ("overruns", "dropped_deadlines", "jitter_p50_ms", "jitter_p99_ms",
                                         "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,
-        interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks)
+        interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks,
+        steps_recorded=recorded, run_end=end)
     if out.exists():
         (out / "run_summary.json").write_text(json.dumps({**summary.__dict__, "bag_path": str(out)}, indent=2) + "\n")
     if failures:
-        raise RunError("\n".join(failures) + (f"\nbag finalized: {out}" if counts else f"\nno bag written at {out}"))
+        timeout = INTEGRATOR in procs and procs[INTEGRATOR].returncode == EXIT_TIMEOUT
+        bag = (f"bag finalized with {recorded} of {n_steps} steps: {out}" if counts else f"no bag written at {out}")
+        raise RunError("\n".join(failures) + "\n" + bag, EXIT_TIMEOUT if timeout else EXIT_FAILURE)
     return summary
+
+
+def _bag_complete(bag: Path) -> bool:
+    """True if the recorder finalized ``bag`` with every step of the run (bag/run_end.py)."""
+    try:
+        return _bag_counts(bag)[1].get(RUN_END_KEY) == COMPLETE
+    except (OSError, KeyError, TypeError, yaml.YAMLError):
+        return False
+
+
+def _stopped(pid: int) -> bool:
+    """True if the process is stopped (SIGSTOP, a debugger): state T or t in /proc."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] in ("T", "t")
+    except (OSError, IndexError):
+        return False
 
 
 def _wait_for(cond: Any, timeout_s: float) -> None:

@@ -26,6 +26,7 @@ from typing import Any
 
 from transmission_sim.analysis.series import EXCLUDE_KEY, SKIP_KEY
 from transmission_sim.bag import TOPICS, BagWriter, builders
+from transmission_sim.bag.run_end import COMPLETE, run_end_data
 from transmission_sim.bag.tcu_replay import tcu_schedule
 from transmission_sim.control import closed_loop_tcu
 from transmission_sim.model import build_simulator, compile_scenario
@@ -87,6 +88,7 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
             writer.add_topic(topic, TOPICS[topic])
         for key, value in run_metadata(scenario, overrides).items():
             writer.set_custom_data(key, value)
+        end = COMPLETE
         try:
             for k in range(n_steps):
                 t_ns = k * step_ns
@@ -124,5 +126,12 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                     progress(done, n_steps)
         except KeyboardInterrupt:
             interrupted = True
+            end = "interrupted (SIGINT)"
+        except BaseException as err:  # the bag keeps the steps before the failure and says so
+            end = f"failed at step {done}: " + " ".join(str(err).split())
+            raise
+        finally:
+            for key, value in run_end_data(end, done, n_steps).items():
+                writer.set_custom_data(key, value)
     wall = time.monotonic() - t0
     return SimulateSummary(done, done * step_ns / NS_PER_S, wall, Path(out), interrupted)

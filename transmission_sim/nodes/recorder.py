@@ -7,7 +7,8 @@ CDR), so recording costs no deserialization. log_time = sim time: the message's 
 
 The bag is finalized (metadata.yaml written) when the last step has arrived on every
 ``complete_topics`` topic, or on SIGINT / SIGTERM, or when the node fails: what was recorded is
-kept. Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
+kept, and ``custom_data`` says how the run ended and how many steps were recorded whole
+(``bag/run_end.py``). Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
 exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated), ``custom_data``
 (JSON object of strings for metadata.yaml).
 """
@@ -22,6 +23,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from transmission_sim.bag import TOPICS, BagWriter, cdr
+from transmission_sim.bag.run_end import COMPLETE, run_end_data
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import StopFlag, run_node, spin_batched
 from transmission_sim_msgs.msg import (BearingForces, DrivelineState, EngineExcitation,
@@ -80,14 +82,25 @@ class Recorder(Node):
     def complete(self) -> bool:
         return self.final_step >= 0 and all(s >= self.final_step for s in self.last_step.values())
 
+    def steps_recorded(self) -> int:
+        """Steps recorded on every ``complete_topics`` topic (the lowest last step + 1)."""
+        return min(self.last_step.values(), default=-1) + 1
+
 
 def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
+    end = "recorder failed"
     try:
         spin_batched(executor, stop, lambda: node.received, done=node.complete)
         # drain what is already queued (e.g. diagnostics) before closing
         for _ in range(5):
             executor.spin_once(timeout_sec=0.01)
+        end = f"stopped by {stop.signal_name}" if stop.is_set else "stopped"
     finally:
+        if node.complete():
+            end = COMPLETE
+        planned = node.final_step + 1 if node.final_step >= 0 else -1
+        for key, value in run_end_data(end, node.steps_recorded(), planned).items():
+            node.writer.set_custom_data(key, value)
         node.writer.finalize()
         counts = {t: node.writer.count(t) for t in CLASSES}
         print(f"recorder: bag finalized: {counts}", flush=True)

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from typing import Any, Final
 
 from transmission_sim.analysis import MeshIndices
+from transmission_sim.bag.run_end import RUN_END_KEY, incomplete_note
 from transmission_sim.report.data import RunData
 
 __all__ = ["INDEX_UNITS", "OVERALL_INDICES", "index_rows", "to_html", "to_markdown"]
@@ -79,6 +80,7 @@ def _facts(run: RunData) -> list[tuple[str, str]]:
         ("scenario file", custom.get("transmission_sim.scenario_path", "(not recorded)")),
         ("overrides", custom.get("transmission_sim.overrides", "{}")),
         ("simulated", f"{end:.6g} s, {s.step_time_s.size} steps"),
+        ("run ended", incomplete_note(custom) or custom.get(RUN_END_KEY, "(not recorded)")),
         ("bodies", ", ".join(s.body_names)),
         ("meshes", ", ".join(m.name for m in s.meshes)),
         ("indices skip", f"{run.indices.skip_s:g} s (analysed {run.indices.analysed_s:.6g} s)"),
