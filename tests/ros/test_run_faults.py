@@ -119,20 +119,31 @@ def test_launcher_killed_every_node_exits_within_2_s_and_the_bag_is_finished(tmp
 
 
 def test_lockstep_timeout_exits_3_within_the_timeout_plus_2_s(tmp_path):
+    """The integrator gives up ``lockstep_timeout_s`` after its first missing input (the source
+    may have sent a few steps ahead of the stop: 1 s of slack), and the launcher then needs at
+    most 2 s to stop the rest, SIGKILL the stopped node, finalize the bag and exit."""
     proc, bag = _start(tmp_path)
     nodes = _nodes(proc.pid)
     os.kill(nodes["engine_excitation"], signal.SIGSTOP)  # a source that hangs: no excitation any more
     t_stop = time.monotonic()
+    t_integrator = None
     try:
+        while proc.poll() is None and time.monotonic() - t_stop < 60.0:
+            if t_integrator is None and not _alive(nodes["driveline_integrator"]):
+                t_integrator = time.monotonic()
+            time.sleep(0.01)
+        t_end = time.monotonic()
         _, err = proc.communicate(timeout=60)
+        source_left = _alive(nodes["engine_excitation"])
     finally:
         if _alive(nodes["engine_excitation"]):
             os.kill(nodes["engine_excitation"], signal.SIGKILL)
-    elapsed = time.monotonic() - t_stop
     err = err.decode()
     assert proc.returncode == EXIT_TIMEOUT, err
     assert "/engine/excitation" in err  # the integrator names the silent topic
-    assert elapsed <= TIMEOUT_S + 2.0, f"ended {elapsed:.1f} s after the stop"
+    assert t_integrator is not None and t_integrator - t_stop <= TIMEOUT_S + 1.0
+    assert t_end - t_integrator <= 2.0, f"the launcher ended {t_end - t_integrator:.1f} s after the integrator"
+    assert not source_left, "the stopped source was left behind"
     end, recorded, _, _ = _run_end(bag)
     assert end == "stopped by SIGINT" and recorded > 0
 
