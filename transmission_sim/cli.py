@@ -47,6 +47,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         from transmission_sim.control.loop import controller_from_scenario
 
         controller_from_scenario(scenario, model)  # checks the controller's parameters against the model
+    scenario.initial_state(model)  # the static equilibrium: a shaft that cannot carry the mean torque, ...
     housing = build_housing(scenario, model)  # checks the FRF inputs against meshes and bearings, and the band
     frf_name = "none" if housing is None else housing.frf.name
     print(f"{args.scenario}: ok ({len(model.body_names)} bodies, {len(model.coupling_names)} couplings, "

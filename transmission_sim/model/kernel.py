@@ -644,8 +644,9 @@ def hermite_root(g0, v0, g1, v1):
 # Stage numbers of _stages_of: np.int64, not int literals, so that numba compiles ``stages`` once
 # and not once per literal argument (it specialises on Literal[int] arguments: 3 x 4 s, measured)
 STAGE_K1 = np.int64(0)       # k1 = f(y)
-STAGE_K2 = np.int64(1)       # the first inner stage
-STAGE_K4 = np.int64(3)       # the last inner stage, then y_out
+STAGE_K2 = np.int64(1)       # k2 = f(y + hh/2 k1), the first inner stage
+STAGE_K3 = np.int64(2)       # k3 = f(y + hh/2 k2)
+STAGE_K4 = np.int64(3)       # k4 = f(y + hh k3), the last inner stage, then y_out
 STAGE_F1 = np.int64(4)       # f1 = f(y_out)
 
 
@@ -668,18 +669,19 @@ def _stages_of(body, inline=False):
         k1, k2, k3, k4, yt, f1 = rk[RK_K1], rk[RK_K2], rk[RK_K3], rk[RK_K4], rk[RK_YT], rk[RK_F1]
         ny = y.shape[0]
         for stage in range(first, last + 1):
-            if stage == 0:
+            if stage == STAGE_K1:
                 at, ks, mf, ft = y, k1, mfw[AT_Y], ftw[AT_Y]
-            elif stage == 4:
+            elif stage == STAGE_F1:
                 at, ks, mf, ft = y_out, f1, mfw[AT_Y1], ftw[AT_Y1]
             else:
-                c = 0.5 * hh if stage < 3 else hh
-                prev = k1 if stage == 1 else (k2 if stage == 2 else k3)
+                c = hh if stage == STAGE_K4 else 0.5 * hh
+                prev = k1 if stage == STAGE_K2 else (k2 if stage == STAGE_K3 else k3)
                 for i in range(ny):
                     yt[i] = y[i] + c * prev[i]
-                at, ks, mf, ft = yt, (k2 if stage == 1 else (k3 if stage == 2 else k4)), mfw[AT_STAGE], ftw[AT_STAGE]
+                ks = k2 if stage == STAGE_K2 else (k3 if stage == STAGE_K3 else k4)
+                at, mf, ft = yt, mfw[AT_STAGE], ftw[AT_STAGE]
             body(at, ks, mf, ft, md, fs, inp, m, sc)
-            if stage == 3:
+            if stage == STAGE_K4:
                 sixth = hh / 6.0
                 for i in range(ny):
                     y_out[i] = y[i] + sixth * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i])

@@ -51,6 +51,9 @@ __all__ = [
     "load_scenario",
 ]
 
+MAX_STEPS = 10**9
+"""Most exchange steps a run may have (11.6 days at 1 ms; a step's sim time in ns stays far inside
+int64)."""
 _COMMAND_KEYS = ("engine_torque_request_nm", "throttle", "brake_pressure_pa")
 
 
@@ -368,6 +371,12 @@ def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path, log: lis
     except ValueError as err:
         key = "run.output_rate_hz" if "output_rate" in str(err) or "samples" in str(err) else "run.exchange_step_s"
         raise ModelError(path, key, str(err)) from err
+    if run.n_steps < 1:
+        raise ModelError(path, "run.duration_s", f"{run.duration_s:g} s is shorter than one exchange step "
+                         f"({run.exchange_step_s:g} s): nothing would be simulated")
+    if run.n_steps > MAX_STEPS:
+        raise ModelError(path, "run.duration_s", f"{run.duration_s:g} s is {run.n_steps} exchange steps, more "
+                         f"than the {MAX_STEPS} a run may have")
 
     e = f.sub("engine")
     body = e.string("body")
