@@ -252,3 +252,36 @@ def test_module_docstring_example_map_loads(tmp_path):
     path.write_text(textwrap.dedent(block).split("\n\n")[0])
     m = load_map(path)
     assert set(m.clutches) == {"K1"} and m.scalars["throttle"].value == 0.2
+
+
+# -- hostile recordings (issue 17, row 8): exit 2, one line naming the file, the row and the column --
+
+def _import_cli(tmp_path, csv, capsys, *extra):
+    csv_path, map_path = _files(tmp_path, csv=csv)
+    code = main(["tcu-import", str(csv_path), "--map", str(map_path), "--out", str(tmp_path / "bag"), *extra])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1, err
+    assert not (tmp_path / "bag").exists()  # nothing half-written
+    return err, csv_path
+
+
+def test_a_last_time_that_would_overflow_int64_is_refused(tmp_path, capsys):
+    err, csv_path = _import_cli(tmp_path, CSV.replace("\n40,60,", "\n1e15,60,"), capsys)
+    assert str(csv_path) in err and "row 6" in err and "'time_ms'" in err and "more than the" in err
+
+
+def test_a_first_time_far_before_the_rest_is_refused(tmp_path, capsys):
+    err, csv_path = _import_cli(tmp_path, CSV.replace("\n0,50,", "\n-1e12,50,"), capsys)
+    assert str(csv_path) in err and "'time_ms'" in err and "more than the" in err
+
+
+def test_a_tiny_step_is_refused_naming_the_option(tmp_path, capsys):
+    err, _ = _import_cli(tmp_path, CSV, capsys, "--step", "1e-9")
+    assert err.startswith("transmission-sim: error: --step: ") and "more than the" in err
+
+
+def test_a_value_that_overflows_in_the_unit_conversion_is_refused(tmp_path, capsys):
+    big = CSV.replace("\n10,70,40,10,-8,4,0.5", "\n10,70,40,10,-8,4,1e308")  # bar -> Pa: 1e313 = inf
+    err, csv_path = _import_cli(tmp_path, big, capsys)
+    assert str(csv_path) in err and "row 4" in err and "'brake_bar'" in err and "not finite" in err

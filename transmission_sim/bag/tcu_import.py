@@ -82,6 +82,8 @@ _NAMED_FIELDS = {"clutch_capacity_nm": ("torque", "clutch"), "sleeve_position_m"
 _IMPORTER_FIELDS = {"header": "the exchange-step stamp", "step": "the exchange-step index",
                     "clutch_names": "the keys under fields.clutch_capacity_nm",
                     "sleeve_names": "the keys under fields.sleeve_position_m"}
+MAX_IMPORT_STEPS = 20_000_000
+"""Most /tcu/command messages one import writes (5.6 h at 1 ms; each is resampled in memory)."""
 _MAP_KEYS = ("time", "step_s", "resample", "delimiter", "ignore_columns", "fields")
 _SPEC_KEYS = ("column", "value", "unit", "scale", "offset", "delay_s", "resample")
 
@@ -355,6 +357,18 @@ def read_csv(csv_path: Path | str, tcu_map: TcuMap) -> tuple[np.ndarray, list[in
     elif t[0] < 0:
         raise TcuImportError(csv_path, f"row {lines[0]}, column {tcol!r}",
                              f"negative time {t[0]:g} s with time.origin: zero")
+    for spec in tcu_map.specs():  # a finite cell can overflow in the unit conversion (1e308 kN m)
+        if spec.column is None or spec.target == "time":
+            continue
+        with np.errstate(over="ignore", invalid="ignore"):
+            conv = spec.convert(values[spec.column])
+        bad = np.nonzero(~np.isfinite(conv))[0]
+        if bad.size:
+            i = int(bad[0])
+            raise TcuImportError(csv_path, f"row {lines[i]}, column {spec.column!r}",
+                                 f"{values[spec.column][i]:g} is not finite after the unit conversion to SI ({spec.key})")
+    if not math.isfinite(t[-1]):
+        raise TcuImportError(csv_path, f"row {lines[-1]}, column {tcol!r}", f"time {raw_t[-1]:g} is not finite in s")
     for field, lo, hi in (("throttle", 0.0, 1.0), ("brake_pressure_pa", 0.0, math.inf)):
         spec = tcu_map.scalars.get(field)
         if spec is None:
@@ -437,7 +451,12 @@ def import_csv(csv_path: Path | str, map_path: Path | str, out: Path | str, step
     mode: Resample = tcu_map.resample if resample is None else resample
     if mode not in RESAMPLE_MODES:
         raise TcuImportError("--resample", "value", f"{mode!r} is not one of {', '.join(RESAMPLE_MODES)}")
-    t, _, raw = read_csv(csv_path, tcu_map)
+    t, lines, raw = read_csv(csv_path, tcu_map)
+    if t[-1] / step >= MAX_IMPORT_STEPS:
+        where = "--step" if step_s is not None else f"{csv_path}: row {lines[-1]}, column {tcu_map.time.column!r}"
+        raise TcuImportError(where, "time span",
+                             f"the recording spans {t[-1]:g} s from its time origin: {t[-1] / step:.3g} steps of "
+                             f"{step:g} s, more than the {MAX_IMPORT_STEPS:g} one import may have")
     row_ns = np.round(t * _NS).astype(np.int64)
     n_steps = int(row_ns[-1] // step_ns) + 1
     stamps = np.arange(n_steps, dtype=np.int64) * step_ns
