@@ -178,3 +178,22 @@ def test_bad_skip(tmp_path: Path) -> None:
         read_mesh_series(path, skip_s=None)
     with pytest.raises(AnalysisError, match="skip_s must be >= 0"):
         read_mesh_series(path, skip_s=-1.0)
+
+
+def test_a_state_topic_of_another_type_is_refused_naming_topic_and_type(tmp_path: Path, capsys) -> None:
+    """Issue 17, row 9: /driveline/state recorded as std_msgs/msg/String made `indices` die of an
+    AttributeError; the reader refuses any topic of the contract with another type, exit 2."""
+    from transmission_sim.bag.typestore import typestore
+    from transmission_sim.cli import main
+
+    path = tmp_path / "wrong_type"
+    string = typestore().types["std_msgs/msg/String"]
+    with BagWriter(path) as bw:
+        bw.add_topic("/driveline/state", "std_msgs/msg/String")
+        bw.write_message("/driveline/state", 0, string(data="not a state"))
+    with pytest.raises(AnalysisError, match=r"topic '/driveline/state' has type 'std_msgs/msg/String', expected "
+                                            r"'transmission_sim_msgs/msg/DrivelineState'"):
+        read_mesh_series(path)
+    assert main(["indices", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "std_msgs/msg/String" in err[0]

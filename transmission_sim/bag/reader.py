@@ -19,7 +19,7 @@ from rosbags.typesys import Stores, get_types_from_idl, get_types_from_msg, get_
 from rosbags.typesys.store import Typestore
 
 from transmission_sim.bag.errors import BagError
-from transmission_sim.bag.typestore import typestore
+from transmission_sim.bag.typestore import TOPICS, typestore
 
 __all__ = ["BagReader"]
 
@@ -183,6 +183,9 @@ class BagReader:
         for topic in wanted:
             if topic not in present:
                 raise BagError(self._unknown_topic(topic, present))
+            expected = TOPICS.get(topic)
+            if expected is not None and present[topic][0] != expected:  # the topic contract (DESIGN.md)
+                raise BagError(f"{self.path}: topic {topic!r} has type {present[topic][0]!r}, expected {expected!r}")
         return [c for c in reader.connections if c.topic in wanted]
 
     def _unknown_topic(self, topic: str, present: dict[str, tuple[str, int]]) -> str:
