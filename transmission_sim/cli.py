@@ -48,6 +48,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
         controller_from_scenario(scenario, model)  # checks the controller's parameters against the model
     scenario.initial_state(model)  # the static equilibrium: a shaft that cannot carry the mean torque, ...
+    from transmission_sim.model import Simulator
+
+    run = scenario.run  # the RK4 stability of every element at the substep (no compiling, no stepping)
+    Simulator(model, exchange_step_s=run.exchange_step_s, substep_s=run.substep_s, output_rate_hz=run.output_rate_hz,
+              engine_body=scenario.engine.body)
     housing = build_housing(scenario, model)  # checks the FRF inputs against meshes and bearings, and the band
     frf_name = "none" if housing is None else housing.frf.name
     print(f"{args.scenario}: ok ({len(model.body_names)} bodies, {len(model.coupling_names)} couplings, "

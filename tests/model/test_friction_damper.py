@@ -59,9 +59,13 @@ def test_energy_lost_equals_the_integrated_loss_power():
 def test_no_stiffness_in_modes_and_a_stability_warning_for_a_sharp_law():
     modes = modal_analysis(damper_model())
     assert modes.rigid_mode_count == 2  # a friction damper does not tie the bodies elastically
-    # T_c / v_s = 400 N m s/rad on (1/J_a + 1/J_b) = 70: rate 2.8e4 1/s, times 1e-4 s = 2.8 > 2.5
-    with pytest.warns(RuntimeWarning, match="stability"):
+    # T_c / v_s = 400 N m s/rad on (1/J_a + 1/J_b) = 70: rate 2.8e4 1/s, times 1e-4 s = 2.8 > 2.78,
+    # beyond the RK4 limit: refused; at 9e-5 s, 2.52: near it, a warning
+    with pytest.raises(ModelError, match="RK4 stability limit"):
         Simulator(compile_model(damper_model()), exchange_step_s=1e-3, substep_s=1e-4, output_rate_hz=1e3,
+                  engine_body="a")  # fmt: skip
+    with pytest.warns(RuntimeWarning, match="stability"):
+        Simulator(compile_model(damper_model()), exchange_step_s=0.9e-3, substep_s=0.9e-4, output_rate_hz=1e3 / 0.9,
                   engine_body="a")  # fmt: skip
     with warnings.catch_warnings():
         warnings.simplefilter("error")

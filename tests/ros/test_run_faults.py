@@ -146,17 +146,3 @@ def test_lockstep_timeout_exits_3_within_the_timeout_plus_2_s(tmp_path):
     assert not source_left, "the stopped source was left behind"
     end, recorded, _, _ = _run_end(bag)
     assert end == "stopped by SIGINT" and recorded > 0
-
-
-def test_offline_run_that_blows_up_keeps_its_steps_and_says_it_failed(tmp_path):
-    """A drag of 180 N m s/rad on the output makes RK4 at 1e-5 s unstable (c h / I far beyond the
-    limit): simulate stops at the first non-finite state, exit 2, and the bag says so."""
-    bag = tmp_path / "bag"
-    res = subprocess.run([sys.executable, "-m", "transmission_sim.cli", "simulate", str(SCENARIO), "--out", str(bag),
-                          "--duration", "0.4", "--set", "model.couplings.drag_output.coefficient_nms_rad=180"],
-                         capture_output=True, text=True, cwd=ROOT, timeout=600)
-    assert res.returncode == 2, res.stderr
-    assert "non-finite" in res.stderr
-    end, recorded, planned, states = _run_end(bag)
-    assert end.startswith(f"failed at step {recorded}: ") and "non-finite" in end
-    assert planned == 400 and 0 < recorded == states < planned

@@ -27,10 +27,11 @@ import warnings
 import numpy as np
 
 from .arrays import AT_Y, RK_K1, ElementStates, Modes, Scratch, StepInputs
-from .codes import FRICTION_LOCKED, N_EVENT_COUNTS, U_TORQUE_REQUEST
+from .codes import FRICTION_LOCKED, KIND_BACKLASH, KIND_CLUTCH, KIND_SYNC, N_EVENT_COUNTS, U_TORQUE_REQUEST
 from .compile import CompiledModel
 from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
 from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
+from .elements.synchronizer import SY_BACKLASH_ROW
 from .elements.torsional_backlash import BL_C, BL_K
 from .modal import linear_terms
 from .errors import ModelError
@@ -262,37 +263,66 @@ class Simulator:
 
     # -- checks --------------------------------------------------------------------------------
     def _check_stability(self) -> None:
-        """Warn when a linear rate of the model exceeds the RK4 stability limit at substep_s: the
+        """Refuse a substep that RK4 cannot integrate, naming the element; warn near the limit.
+
+        The rates are those of each element alone (stiffness sqrt(k/I_eff), damping c/I_eff): the
         packed rows where they exceed the linearisation (time-varying mesh stiffness at its peak and
         mesh damping, stage 2 and smoothed friction of clutch dampers, every dog row, engaged or not)
-        and every element's linear terms (``modal.linear_terms``: shafts, drags, loads, nl laws)."""
+        and every element's linear terms (``modal.linear_terms``: shafts, drags, loads, nl laws).
+        RK4 is stable for rate * substep below about 2.78 (real axis) to 2.83 (imaginary axis)."""
         cm = self.cm
         inv = cm.inv_inertia
-        rates = []
+        owner = _row_owners(cm)
+        rates: list[tuple[float, str]] = []
         for j, (a, b) in enumerate(cm.clutch_body):
             p = cm.clutch_par[j]
             w = inv[a] + inv[b]
-            rates += [np.sqrt(max(p[CD_K1], p[CD_K2]) * w),
-                      p[CD_H2] * p[CD_SIGMA_V] / np.pi * w * (0 if cm.clutch_exact[j] else 1)]  # fmt: skip
+            rates += [(np.sqrt(max(p[CD_K1], p[CD_K2]) * w), owner["clutch", j]),
+                      (p[CD_H2] * p[CD_SIGMA_V] / np.pi * w * (0 if cm.clutch_exact[j] else 1), owner["clutch", j])]
         for j, (a, b, c3) in enumerate(cm.mesh_body):
             p = cm.mesh_par[j]
             ra, rb, rc = p[MESH_RA], p[MESH_RB], p[MESH_RC]
             kmax = p[MESH_K] + float(np.abs(cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1], HARM_AMPLITUDE]).sum())
             w = ra * ra * inv[a] + rb * rb * inv[b] + (rc * rc * inv[c3] if c3 >= 0 else 0.0)
-            rates += [np.sqrt(kmax * w), p[MESH_C] * w]
+            rates += [(np.sqrt(kmax * w), cm.mesh_names[j]), (p[MESH_C] * w, cm.mesh_names[j])]
         for j, (a, b) in enumerate(cm.bl_body):
             k, c = cm.bl_par[j, BL_K], cm.bl_par[j, BL_C]
             w = inv[a] + inv[b]
-            rates += [np.sqrt(k * w), c * w]
+            rates += [(np.sqrt(k * w), owner["backlash", j]), (c * w, owner["backlash", j])]
         names = cm.body_names
-        for _, term in linear_terms(cm.model):  # every element's own linearisation: drags, loads, nl laws too
+        for name, term in linear_terms(cm.model):  # every element's own linearisation: drags, loads, nl laws too
             w = sum(coef * coef * inv[names.index(body)] for body, coef in term.coefficients)
-            rates += [np.sqrt(term.stiffness * w), term.damping * w]
-        worst = max(rates, default=0.0) * self.substep_s
+            rates += [(np.sqrt(term.stiffness * w), name), (term.damping * w, name)]
+        rate, name = max(rates, default=(0.0, ""))
+        worst = rate * self.substep_s
+        if worst > RK4_LIMIT:
+            raise ModelError(cm.model.source_path, f"coupling {name!r}",
+                             f"rate {rate:.4g} 1/s: run.substep_s = {self.substep_s:g} s gives rate * substep = "
+                             f"{worst:.3g} > {RK4_LIMIT}, beyond the RK4 stability limit (the run would blow up); "
+                             f"use run.substep_s <= {2.5 / rate:.2g} s")  # fmt: skip
         if worst > 2.5:
             warnings.warn(
-                f"substep_s = {self.substep_s:g} s is near or beyond the RK4 stability limit of this model "
-                f"(max rate * substep = {worst:.3g} > 2.5); expect blow-up",
+                f"substep_s = {self.substep_s:g} s is near the RK4 stability limit of this model (element {name!r}: "
+                f"rate * substep = {worst:.3g} > 2.5); expect blow-up",
                 RuntimeWarning,
                 stacklevel=3,
             )
+
+
+RK4_LIMIT = 2.78
+"""rate * substep above which classical RK4 diverges on a real decay (2.785; 2.83 on the
+imaginary axis): such a substep is refused."""
+
+
+def _row_owners(cm: CompiledModel) -> dict[tuple[str, int], str]:
+    """(family, row) -> coupling name of the clutch-damper and backlash rows (a synchronizer owns
+    its dog row)."""
+    out: dict[tuple[str, int], str] = {}
+    for name, kind, local in zip(cm.coupling_names, cm.coupling_kind, cm.coupling_local):
+        if kind == KIND_CLUTCH:
+            out["clutch", int(local)] = name
+        elif kind == KIND_BACKLASH:
+            out["backlash", int(local)] = name
+        elif kind == KIND_SYNC:
+            out["backlash", int(cm.sy_int[local, SY_BACKLASH_ROW])] = name
+    return out

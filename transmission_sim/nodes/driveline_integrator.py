@@ -49,6 +49,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from rclpy.duration import Duration
 from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
@@ -214,6 +215,13 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
     if node.expect_housing and summary["steps"] == node.n_steps:
         spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
+    # published asynchronously (RMW_FASTRTPS_PUBLICATION_MODE, launcher.child_env): a node that
+    # exits right after its last publish can take that sample with it (a closed-loop run's recorder
+    # missed the last /driveline/state under load), so wait until every reader has acknowledged it
+    unacked = [p.topic_name for p in (node.clock_pub, node.state_pub, node.bearing_pub)
+               if not p.wait_for_all_acked(Duration(seconds=node.timeout_s))]
+    if unacked:
+        log.warning(f"not acknowledged by every reader within {node.timeout_s:g} s: {', '.join(unacked)}")
     summary.update(steps_planned=node.n_steps, mode=node.mode, input_wait_s=node.input_wait_s,
                    interrupted=bool(stop.is_set), rejected_commands=node.rejected_commands)
     if node.summary_path:
