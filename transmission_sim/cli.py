@@ -193,6 +193,13 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bag(args: argparse.Namespace) -> int:
+    from transmission_sim.bag.recover import recover
+
+    print(recover(Path(args.bag)).to_text())
+    return 0
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     from transmission_sim.sweep.command import run
 
@@ -259,6 +266,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("tcu-import", help="CSV of recorded TCU variables -> /tcu/command bag (tcu: {kind: bag})")
     add_tcu_import_arguments(p)
     p.set_defaults(func=cmd_tcu_import)
+    p = sub.add_parser("bag", help="bag maintenance: 'recover DIR' rebuilds a bag left unfinished by a crash")
+    p.add_argument("action", choices=["recover"])
+    p.add_argument("bag", help="bag directory without metadata.yaml (its writer died)")
+    p.set_defaults(func=cmd_bag)
     p = sub.add_parser("report", help="PNG figures + summary page (Markdown, HTML) of a bag")
     p.add_argument("bag", help="bag directory")
     p.add_argument("--out", required=True, help="report directory (must not exist)")

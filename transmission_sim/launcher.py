@@ -340,6 +340,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     with_housing = scenario.housing.frf is not None
     if rec is not None and rec.returncode not in (0, None) and not any("recorder" in f for f in failures):
         failures.append(f"node recorder exited with code {rec.returncode} (log {logs / 'recorder.log'})")
+    recovered = None
+    if out.is_dir() and not (out / "metadata.yaml").exists() and any(out.glob("*.mcap")):
+        recovered = _recover(out, run_metadata(scenario, overrides), n_steps)  # the recorder died (SIGKILL)
     counts, custom = _bag_counts(out) if (out / "metadata.yaml").exists() else ({}, {})
     recorded = int(custom.get(STEPS_RECORDED_KEY, counts.get("/driveline/state", 0)))
     end = custom.get(RUN_END_KEY, "")
@@ -363,8 +366,22 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     if failures:
         timeout = INTEGRATOR in procs and procs[INTEGRATOR].returncode == EXIT_TIMEOUT
         bag = (f"bag finalized with {recorded} of {n_steps} steps: {out}" if counts else f"no bag written at {out}")
+        if recovered is not None:
+            bag = f"bag recovered from its unfinished file: {recovered.messages} messages kept, {recorded} of {n_steps} steps: {out}"
         raise RunError("\n".join(failures) + "\n" + bag, EXIT_TIMEOUT if timeout else EXIT_FAILURE)
     return summary
+
+
+def _recover(bag: Path, custom: dict[str, str], n_steps: int) -> Any:
+    """The bag of a recorder that died, rebuilt from its complete messages (bag/recover.py); None if
+    nothing could be read."""
+    from transmission_sim.bag import BagError
+    from transmission_sim.bag.recover import recover
+
+    try:
+        return recover(bag, custom_data=custom, planned_steps=n_steps)
+    except BagError:
+        return None
 
 
 def _bag_complete(bag: Path) -> bool:

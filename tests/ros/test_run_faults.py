@@ -146,3 +146,20 @@ def test_lockstep_timeout_exits_3_within_the_timeout_plus_2_s(tmp_path):
     assert not source_left, "the stopped source was left behind"
     end, recorded, _, _ = _run_end(bag)
     assert end == "stopped by SIGINT" and recorded > 0
+
+
+def test_recorder_killed_the_launcher_recovers_the_bag_and_says_so(tmp_path):
+    """SIGKILL of the recorder (row 2): the launcher said "no bag written" while most steps were in
+    the unfinished .mcap; now it rebuilds the bag from every complete message and says how many."""
+    proc, bag = _start(tmp_path)
+    nodes = _nodes(proc.pid)
+    time.sleep(2.0)  # more than one 1 MiB chunk on disk
+    os.kill(nodes["recorder"], signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    err = err.decode()
+    assert proc.returncode == 1, err
+    assert "node recorder exited with code -9" in err and "bag recovered from its unfinished file" in err
+    end, recorded, planned, states = _run_end(bag)
+    assert end.startswith("recovered after the writer died")
+    assert planned == N_STEPS and 0 < recorded and states > 0
+    assert f"{recorded} of {N_STEPS} steps" in err

@@ -12,6 +12,13 @@ from pathlib import Path
 from types import TracebackType
 from typing import Literal
 
+try:
+    from backports.zstd import ZstdError  # rosbags' chunk decompressor before Python 3.14
+except ImportError:  # pragma: no cover - Python 3.14 has it in the standard library
+    from compression.zstd import ZstdError
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader, breakup_chunk
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import Reader
 from rosbags.rosbag2.errors import ReaderError
@@ -22,6 +29,30 @@ from transmission_sim.bag.errors import BagError
 from transmission_sim.bag.typestore import TOPICS, typestore
 
 __all__ = ["BagReader"]
+
+
+def _corrupt_chunk(paths: Iterable[Path]) -> str | None:
+    """The first chunk whose CRC-32 (or decompression) fails, named by file, number and offset;
+    None if every chunk checks (or the file cannot be scanned)."""
+    for path in paths:
+        if Path(path).suffix != ".mcap":
+            continue
+        try:
+            with open(path, "rb") as fh:
+                summary = make_reader(fh).get_summary()
+                chunks = summary.chunk_indexes if summary is not None else []
+                for number, index in enumerate(chunks, 1):
+                    fh.seek(index.chunk_start_offset)
+                    chunk = next(iter(StreamReader(fh, skip_magic=True, emit_chunks=True).records))
+                    try:
+                        breakup_chunk(chunk, validate_crc=True)
+                    except Exception as err:  # noqa: BLE001 - a CRC mismatch or a zstd error: either is the answer
+                        return (f"{Path(path).name}: chunk {number} of {len(chunks)} at byte {index.chunk_start_offset}, "
+                                f"log time {index.message_start_time} to {index.message_end_time} ns, is corrupt: "
+                                f"{type(err).__name__}")
+        except (OSError, McapError, StopIteration):
+            return None
+    return None
 
 
 class BagReader:
@@ -163,8 +194,9 @@ class BagReader:
         try:
             for conn, time_ns, raw in reader.messages(connections=connections):
                 yield conn.topic, time_ns, conn.msgtype, raw
-        except ReaderError as err:
-            raise BagError(f"{self.path}: cannot read messages: {err}") from err
+        except (ReaderError, ZstdError) as err:  # ZstdError: a chunk whose compressed bytes are corrupt
+            where = _corrupt_chunk(sorted(self.path.glob("*.mcap")))
+            raise BagError(f"{self.path}: cannot read messages: {err}" + (f" ({where})" if where else "")) from err
 
     # -- helpers -----------------------------------------------------------------------------
 

@@ -29,12 +29,12 @@ def run_end_data(end: str, recorded: int, planned: int) -> dict[str, str]:
 
 def incomplete_note(custom: dict[str, str]) -> str | None:
     """One line when the bag's run did not complete (how it ended, steps recorded of planned);
-    None for a complete run, an open-ended recording, or a bag without these keys."""
+    None for a complete run (an open-ended recording stopped on purpose is complete) or a bag
+    without these keys."""
     end = custom.get(RUN_END_KEY)
     if end is None or end == COMPLETE:
         return None
     recorded = custom.get(STEPS_RECORDED_KEY, "?")
     planned = custom.get(STEPS_PLANNED_KEY, "?")
-    if planned == "-1":
-        return None
-    return f"the run did not complete ({end}): {recorded} of {planned} steps recorded"
+    of = "" if planned == "-1" else f" of {planned}"
+    return f"the run did not complete ({end}): {recorded}{of} steps recorded"

@@ -29,7 +29,9 @@ raise :class:`BagError`.
 from __future__ import annotations
 
 import contextlib
+import struct
 import threading
+from binascii import crc32
 from collections.abc import Iterator
 from pathlib import Path
 from types import TracebackType
@@ -39,6 +41,7 @@ from rosbags.interfaces import Connection, Qos, QosDurability, QosHistory, QosLi
 from rosbags.interfaces import QosReliability, QosTime
 from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 from rosbags.rosbag2.errors import WriterError
+from rosbags.rosbag2.storage_mcap import McapWriter
 
 from transmission_sim.bag.errors import BagError
 from transmission_sim.bag.typestore import TOPICS, message_definition, type_hash, typestore
@@ -63,6 +66,29 @@ DEFAULT_QOS: Final = Qos(
 )
 """Offered QoS recorded for a topic unless :meth:`BagWriter.add_topic` is given one (the rclpy
 publisher default: reliable, volatile, keep last 10)."""
+
+
+_CHUNK_CRC_OFFSET: Final = 1 + 8 + 24
+"""Bytes from a Chunk record's start to its uncompressed_crc: opcode, record length, message start
+and end time, uncompressed size (MCAP specification, Chunk op 0x06)."""
+
+
+class _CrcMcapWriter(McapWriter):
+    """rosbags' MCAP storage, with each chunk's CRC-32 of its uncompressed records written (rosbags
+    writes 0, "not computed", so a corrupt chunk went unnoticed by every reader)."""
+
+    def close_chunk(self) -> None:
+        records = self.chunk.bio.getvalue()
+        start = self.bio.tell()
+        super().close_chunk()
+        end = self.bio.tell()
+        self.bio.seek(start + _CHUNK_CRC_OFFSET)
+        self.bio.write(struct.pack("<I", crc32(records)))
+        self.bio.seek(end)
+
+
+class _Writer(Writer):
+    STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _CrcMcapWriter}
 
 
 class BagWriter:
@@ -113,7 +139,7 @@ class BagWriter:
             if self._writer is not None or self._finalized:
                 raise BagError(f"{self.path}: writer already opened")
             try:
-                writer = Writer(
+                writer = _Writer(
                     self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP
                 )
                 writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)

@@ -96,7 +96,7 @@ def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
             executor.spin_once(timeout_sec=0.01)
         end = f"stopped by {stop.signal_name}" if stop.is_set else "stopped"
     finally:
-        if node.complete():
+        if node.complete() or (node.final_step < 0 and stop.is_set):  # open-ended: complete when stopped
             end = COMPLETE
         planned = node.final_step + 1 if node.final_step >= 0 else -1
         for key, value in run_end_data(end, node.steps_recorded(), planned).items():
