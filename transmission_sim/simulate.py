@@ -93,16 +93,16 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
             for k in range(n_steps):
                 t_ns = k * step_ns
                 t_s = t_ns / NS_PER_S
-                writer.write_message("/clock", t_ns, builders.clock_msg(t_ns))
                 ex = scenario.engine_input(step=k, time_s=t_s)
+                cmd = command_at(k, t_s)
+                out_k = sim.step(ex, cmd)  # first: a step that fails leaves no message of it in the bag
+                writer.write_message("/clock", t_ns, builders.clock_msg(t_ns))
                 writer.write_message("/engine/excitation", t_ns, builders.engine_excitation_msg(
                     k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad))
-                cmd = command_at(k, t_s)
                 writer.write_message("/tcu/command", t_ns, builders.tcu_command_msg(
                     k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
                     dict(zip(cmd.clutch_names, cmd.clutch_capacity_nm.tolist())),
                     dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist()))))
-                out_k = sim.step(ex, cmd)
                 if loop is not None:
                     loop.observe(out_k)
                 writer.write_message("/driveline/state", t_ns, builders.driveline_state_msg(

@@ -26,7 +26,10 @@ def test_ctrl_c_loses_nothing_finished_and_rerun_resumes(tmp_path):
     out = tmp_path / "sweep"
     args = _cmd(str(SCENARIO), "--set", f"{C4}=log:0.0112188:0.112188:8", "--set", "indices.skip_s=0.05",
                 "--duration", "0.5", "--workers", "1", "--out", str(out))
-    proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT at its default in the child: a shell's background job (`... &`) starts with SIGINT
+    # ignored, Python then installs no KeyboardInterrupt and the sweep rightly runs on
+    proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while not _mtimes(out) and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
