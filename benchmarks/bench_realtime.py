@@ -6,13 +6,17 @@ dropped deadlines, late inputs per topic and the step-start jitter p50 / p99 / m
 summary (``nodes/pacing.py`` defines them). Issue-5 floors at 1 ms: real-time factor within 1 %
 of 1.0 and p99 jitter <= 1 ms.
 
-Also measured first, with no simulation running: ``platform stalls``, the gaps a busy loop sees
-between two consecutive reads of the monotonic clock (SCHED_FIFO when the OS allows it, so no
-process of this machine can preempt it). A gap is time the CPU was taken from the loop by
-something below the OS scheduler (the hypervisor, firmware). On the 2-vCPU development VM it
-saw about 5 gaps of 2-62 ms per second with the machine idle: no process there can hold a 1 ms
-deadline at p99, whatever it does, and the floors above can only be met on a machine whose
-stall rows are near zero.
+Also measured first, with no simulation running, two busy loops that read the monotonic clock
+and count the gaps between consecutive reads (``platform_stalls``):
+
+- a SCHED_OTHER loop: the baseline of what the platform (hypervisor, other tasks) takes from a
+  process;
+- a SCHED_FIFO loop, reported apart with the RT throttling setting read from /proc
+  (``sched_rt_runtime_us`` of ``sched_rt_period_us``): a FIFO task that keeps its CPU busy is
+  stopped by Linux for the rest of every period beyond the runtime (about 50 ms a second with the
+  default 950000 / 1000000 us). Those gaps are the loop's own throttling, not the platform's; an
+  earlier version of this benchmark measured only this loop and took its 50 ms gaps for
+  hypervisor stalls (issue 16).
 """
 
 from __future__ import annotations
@@ -27,15 +31,37 @@ import numpy as np
 from common import DEFAULT_SCENARIO, BenchResult, Row
 
 
-def platform_stalls(duration_s: float, threshold_s: float = 0.002) -> dict:
-    """Gaps above ``threshold_s`` between consecutive monotonic-clock reads of a busy loop."""
-    fifo = False
-    try:
-        old = os.sched_getscheduler(0), os.sched_getparam(0)
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
-        fifo = True
-    except (OSError, AttributeError):
-        old = None
+RT_THROTTLING = ("/proc/sys/kernel/sched_rt_runtime_us", "/proc/sys/kernel/sched_rt_period_us")
+
+
+def rt_throttling() -> dict:
+    """Linux RT throttling: a SCHED_FIFO task may run ``runtime_us`` of every ``period_us`` (-1:
+    no limit); beyond it the scheduler stops it for the rest of the period."""
+    out = {}
+    for path in RT_THROTTLING:
+        try:
+            out[Path(path).name] = int(Path(path).read_text().split()[0])
+        except (OSError, ValueError, IndexError):
+            out[Path(path).name] = None
+    return out
+
+
+def platform_stalls(duration_s: float, fifo: bool = False, threshold_s: float = 0.002) -> dict:
+    """Gaps above ``threshold_s`` between consecutive monotonic-clock reads of a busy loop.
+
+    The baseline is a SCHED_OTHER loop (``fifo`` False): what the platform (hypervisor, other
+    tasks) takes from a process. A SCHED_FIFO loop (``fifo`` True) keeps its CPU busy and so meets
+    the RT throttling (:func:`rt_throttling`: about 50 ms of every second with the default
+    950000 / 1000000 us), which is the loop's own doing, not the platform's: reported apart."""
+    applied = False
+    old = None
+    if fifo:
+        try:
+            old = os.sched_getscheduler(0), os.sched_getparam(0)
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+            applied = True
+        except (OSError, AttributeError):
+            old = None
     gaps = []
     try:
         t_end = time.monotonic() + duration_s
@@ -46,11 +72,12 @@ def platform_stalls(duration_s: float, threshold_s: float = 0.002) -> dict:
                 gaps.append(now - last)
             last = now
     finally:
-        if fifo and old is not None:
+        if applied and old is not None:
             os.sched_setscheduler(0, old[0], old[1])
     g = np.array(gaps) * 1e3
-    return {"duration_s": duration_s, "sched_fifo": fifo, "threshold_ms": threshold_s * 1e3,
-            "gaps": int(g.size), "gaps_per_s": g.size / duration_s, "max_gap_ms": float(g.max()) if g.size else 0.0,
+    return {"duration_s": duration_s, "policy": "SCHED_FIFO" if applied else "SCHED_OTHER",
+            "fifo_refused": fifo and not applied, "threshold_ms": threshold_s * 1e3, "gaps": int(g.size),
+            "gaps_per_s": g.size / duration_s, "max_gap_ms": float(g.max()) if g.size else 0.0,
             "stalled_fraction": float(g.sum() / 1e3 / duration_s)}
 
 
@@ -61,10 +88,19 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
     if domain_id is None and os.environ.get("ROS_DOMAIN_ID", "").isdigit():
         domain_id = int(os.environ["ROS_DOMAIN_ID"])
     duration_s = 3.0 if quick else 10.0
-    stalls = platform_stalls(2.0 if quick else 5.0)
-    res = BenchResult(data={"duration_s": duration_s, "runs": {}, "platform_stalls": stalls})
-    res.rows.append(Row("platform stalls > 2 ms (busy loop, nothing running)", stalls["gaps_per_s"], "per s"))
-    res.rows.append(Row("platform stall max", stalls["max_gap_ms"], "ms"))
+    loop_s = 2.0 if quick else 5.0
+    stalls = platform_stalls(loop_s)
+    fifo = platform_stalls(loop_s, fifo=True)
+    throttle = rt_throttling()
+    res = BenchResult(data={"duration_s": duration_s, "runs": {}, "platform_stalls": stalls,
+                            "fifo_loop_stalls": fifo, "rt_throttling": throttle})
+    res.rows.append(Row("platform stalls > 2 ms (SCHED_OTHER busy loop)", stalls["gaps_per_s"], "per s"))
+    res.rows.append(Row("platform stall max (SCHED_OTHER)", stalls["max_gap_ms"], "ms"))
+    res.rows.append(Row("platform stalled time (SCHED_OTHER)", stalls["stalled_fraction"] * 100.0, "%"))
+    tag = (f"{fifo['policy']} busy loop, RT throttling {throttle['sched_rt_runtime_us']} of "
+           f"{throttle['sched_rt_period_us']} us")
+    res.rows.append(Row(f"stalls > 2 ms ({tag})", fifo["gaps_per_s"], "per s"))
+    res.rows.append(Row(f"stall max ({tag})", fifo["max_gap_ms"], "ms"))
     for step_ms in (1, 4):
         overrides = {"run.duration_s": duration_s, "run.exchange_step_s": step_ms * 1e-3}
         scn = load_scenario(DEFAULT_SCENARIO, overrides=overrides)
