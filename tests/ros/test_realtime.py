@@ -5,6 +5,8 @@ what is tested. Bounds from the definitions: a paced run can never be faster tha
 (steps never start before their deadline, so sim/wall <= n/(n-1)), jitter is >= 0.
 """
 
+from pathlib import Path
+
 import pytest
 
 from transmission_sim.bag import BagReader
@@ -33,3 +35,8 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
         steps = [m.step for _, _, m in reader.messages(["/driveline/state"])]
     assert {"real_time_factor", "overruns", "jitter_p99_ms", "late_inputs /tcu/command"} <= keys
     assert steps == list(range(n))
+    # the settings a paced run depends on, as in effect (issue 16), with the throttling read from /proc
+    setup = next(line for line in (tmp_path / "bag" / "logs" / "driveline_integrator.log").read_text().splitlines()
+                 if "realtime set-up:" in line)
+    runtime = Path("/proc/sys/kernel/sched_rt_runtime_us").read_text().strip()
+    assert (f"RT throttling {runtime} of" in setup or runtime == "-1") and "memory" in setup and "isolated CPUs" in setup

@@ -41,6 +41,7 @@ count and the wall time of the stepping loop.
 
 from __future__ import annotations
 
+import ctypes
 import gc
 import json
 import os
@@ -321,6 +322,38 @@ def _request_realtime(node: DrivelineIntegrator) -> None:
             log.warning(f"real-time priority {node.rt_priority} refused by the OS: {err}; running at normal priority")
     else:
         log.info("real-time priority not requested (rt_priority = 0): normal scheduling")
+    locked = _lock_memory()
+    log.info("realtime set-up: " + "; ".join(platform_rt_settings(locked)))
+
+
+MCL_CURRENT, MCL_FUTURE = 1, 2  # sys/mman.h
+
+
+def _lock_memory() -> str:
+    """mlockall(MCL_CURRENT | MCL_FUTURE): no page fault inside a paced step (an unlocked page of
+    the heap or of numba's code can cost milliseconds to fault in). Returns what happened, for the
+    log; refused without CAP_IPC_LOCK beyond RLIMIT_MEMLOCK (8 MB by default), which only costs
+    the protection."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.mlockall(MCL_CURRENT | MCL_FUTURE) == 0:
+        return "memory locked (mlockall)"
+    return f"memory not locked (mlockall refused: {os.strerror(ctypes.get_errno())})"
+
+
+def platform_rt_settings(locked: str) -> list[str]:
+    """The platform settings a paced run depends on, as they are in effect now (from /proc and
+    /sys): RT throttling, isolated CPUs, this process's scheduling and CPUs, memory locking."""
+    def read(path: str) -> str:
+        try:
+            return Path(path).read_text().strip()
+        except OSError:
+            return "?"
+
+    runtime, period = read("/proc/sys/kernel/sched_rt_runtime_us"), read("/proc/sys/kernel/sched_rt_period_us")
+    throttle = "off" if runtime == "-1" else f"{runtime} of {period} us"
+    policy = {os.SCHED_OTHER: "SCHED_OTHER", os.SCHED_FIFO: "SCHED_FIFO"}.get(os.sched_getscheduler(0), "other")
+    return [f"scheduling {policy}", f"CPUs {sorted(os.sched_getaffinity(0))}",
+            f"RT throttling {throttle}", f"isolated CPUs {read('/sys/devices/system/cpu/isolated') or 'none'}", locked]
 
 
 def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
