@@ -121,6 +121,12 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     build_housing(scenario, compile_scenario(scenario))  # FRF errors (file, item) before any node starts: exit 2
     _compile_notice(scenario)
+    if args.realtime and not args.force:
+        from transmission_sim.budget import check_realtime_budget
+
+        cost = check_realtime_budget(Path(args.scenario), overrides)  # too heavy for the step: exit 2
+        print(f"transmission-sim: step cost {cost * 1e3:.3g} ms of CPU, {cost / scenario.run.exchange_step_s:.0%} "
+              f"of the {scenario.run.exchange_step_s * 1e3:g} ms step (without DDS)", file=sys.stderr)
     try:
         summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
                             domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,
@@ -234,6 +240,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"realtime: SCHED_FIFO priority of the integrator (default {DEFAULT_RT_PRIORITY}; 0 = normal "
                         "scheduling; the log says when the OS refuses)")
     p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
+    p.add_argument("--force", action="store_true",
+                   help="realtime: run even when the measured step cost exceeds 70 %% of the exchange step")
     p.add_argument("--foxglove", action="store_true",
                    help="also serve the topics to Foxglove (WebSocket on 127.0.0.1, see docs/live_inspection.md)")
     p.add_argument("--foxglove-port", type=int, default=8765, help="port of the Foxglove WebSocket server (default 8765)")

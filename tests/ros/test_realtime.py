@@ -40,3 +40,20 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
                  if "realtime set-up:" in line)
     runtime = Path("/proc/sys/kernel/sched_rt_runtime_us").read_text().strip()
     assert (f"RT throttling {runtime} of" in setup or runtime == "-1") and "memory" in setup and "isolated CPUs" in setup
+
+
+def test_a_step_too_short_for_this_machine_is_refused_in_one_line(tmp_path):
+    """Issue 16: 20 us exchange steps (2 RK4 substeps each) cannot be held by any Python node; the
+    run is refused before a node starts, naming the measured cost and a step that could be held."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "bag"
+    args = [sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--realtime", "--out", str(out),
+            "--duration", "1", "--set", "run.exchange_step_s=2e-5", "--set", "run.output_rate_hz=50000"]
+    res = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "run.exchange_step_s: this machine cannot hold 0.02 ms in realtime" in lines[0]
+    assert "could be held" in lines[0] or "no exchange step" in lines[0]
+    assert not out.exists() and not (tmp_path / "bag.logs").exists()  # no node started
