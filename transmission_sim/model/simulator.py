@@ -224,8 +224,9 @@ class Simulator:
         fs = self._fs.copy()
         inp = self._inputs(engine, u)
         n_events = self._advance(
-            y, md, fs, self.substeps_per_step, self.substep_s, self.exchange_step_s, self.substeps_per_step // ns,
-            self._exact, inp, self._args, self._scratch, disp, vel, acc, force, self.event_counts,
+            y, md, fs, self.substeps_per_step, self.substep_s, self.substeps_per_step * self.substep_s,  # step_s: n h
+            self.substeps_per_step // ns, self._exact, inp, self._args, self._scratch, disp, vel, acc, force,
+            self.event_counts,
         )  # fmt: skip
         if not np.all(np.isfinite(y)):
             self.actuation.u = u_prev
