@@ -97,6 +97,8 @@ class RunSummary:
     peak_rss_mb: dict[str, float] = field(default_factory=dict)
     steps_recorded: int = 0  # steps in the bag whole (bag/run_end.py)
     run_end: str = ""  # how the recorder ended: "complete", "stopped by SIGINT", ...
+    cpu_per_step_ms: dict[str, float] = field(default_factory=dict)  # each node's CPU time / steps recorded
+    exchange_step_ms: float = 0.0
 
     def to_text(self) -> str:
         lines = [
@@ -118,6 +120,9 @@ class RunSummary:
                       f"step time p99 {r.get('step_p99_ms', 0.0):.3f} / max {r.get('step_max_ms', 0.0):.3f} ms, "
                       f"late inputs {r['late_inputs']} (policy {r['late_policy']})"]
         lines += ["peak RSS         " + ", ".join(f"{n} {mb:.0f} MB" for n, mb in self.peak_rss_mb.items())]
+        if self.cpu_per_step_ms and self.exchange_step_ms > 0:  # headroom: step CPU against the period
+            lines += ["CPU per step     " + ", ".join(f"{n} {ms:.3g} ms ({ms / self.exchange_step_ms:.0%})"
+                                                   for n, ms in self.cpu_per_step_ms.items())]
         return "\n".join(lines)
 
 
@@ -200,6 +205,16 @@ def peak_rss_mb(pid: int) -> float | None:
     return None
 
 
+def cpu_time_s(pid: int) -> float | None:
+    """CPU time (user + system, s) of a live process so far; None once it is gone. Includes its
+    start-up (imports, JIT cache load), about a second: per-step figures from a short run are high."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def stepping_started(integrator_log: Path) -> bool:
     """True once the integrator has logged its first step (lockstep) or the start of its pacing
     (realtime), i.e. once every peer has matched and messages flow."""
@@ -263,6 +278,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     failures: list[str] = []
     peaks: dict[str, float] = {}
+    cpu_s: dict[str, float] = {}  # CPU time (user + system) of each node, last seen alive
     bridge: subprocess.Popen[bytes] | None = None  # the Foxglove bridge, when asked for
     t_start = time.monotonic()
     try:
@@ -286,6 +302,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                 rss = peak_rss_mb(p.pid) if p.poll() is None else None
                 if rss is not None:
                     peaks[name] = max(peaks.get(name, 0.0), rss)
+                cpu = cpu_time_s(p.pid) if p.poll() is None else None
+                if cpu is not None:
+                    cpu_s[name] = cpu
             if (killed or foxglove_port is not None) and started_at is None \
                     and stepping_started(logs / f"{INTEGRATOR}.log"):
                 started_at = now
@@ -360,7 +379,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                                         "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,
         interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks,
-        steps_recorded=recorded, run_end=end)
+        steps_recorded=recorded, run_end=end,
+        cpu_per_step_ms={n: c / max(recorded, 1) * 1e3 for n, c in cpu_s.items()},
+        exchange_step_ms=scenario.run.exchange_step_s * 1e3)
     if out.exists():
         (out / "run_summary.json").write_text(json.dumps({**summary.__dict__, "bag_path": str(out)}, indent=2) + "\n")
     if failures:

@@ -30,6 +30,12 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
     assert rt["late_policy"] == "catch_up"
     assert 0.0 <= rt["jitter_p50_ms"] <= rt["jitter_p99_ms"] <= rt["jitter_max_ms"]
     assert set(rt["late_inputs"]) == {"/engine/excitation", "/tcu/command"}
+    # headroom per node: CPU time per step, every node measured, a node cannot use more than the wall time
+    assert set(summary.cpu_per_step_ms) == {"recorder", "housing_estimator", "engine_excitation", "tcu_replay",
+                                           "driveline_integrator"}
+    wall_per_step_ms = summary.wall_time_s / n * 1e3
+    assert all(0.0 < ms < 2 * wall_per_step_ms + 1e3 * 5.0 / n for ms in summary.cpu_per_step_ms.values())
+    assert "CPU per step" in summary.to_text()
     with BagReader(tmp_path / "bag") as reader:
         keys = {kv.key for _, _, msg in reader.messages(["/diagnostics"]) for st in msg.status for kv in st.values}
         steps = [m.step for _, _, m in reader.messages(["/driveline/state"])]
