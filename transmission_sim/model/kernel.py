@@ -291,8 +291,8 @@ def _rhs_terms(y, dy, mf, md, fs, inp, m, full):
     compiler drops the dead code) also the planetary carrier terms and oil films of the meshes.
 
     The arrays are taken out of the records once, at the top (as locals the compiler keeps them
-    in registers across the loops; read through the record inside the loops, ``_rk4`` with this
-    body inlined ran 1.6x slower, measured)."""
+    in registers across the loops; read through the record inside the loops, the RK4 stages with
+    this body inlined ran 1.6x slower, measured)."""
     shaft_body, shaft_par = m.shaft_body, m.shaft_par
     clutch_body, clutch_par, clutch_exact = m.clutch_body, m.clutch_par, m.clutch_exact
     mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil = (
