@@ -205,14 +205,19 @@ def peak_rss_mb(pid: int) -> float | None:
     return None
 
 
+def _proc_stat(pid: int) -> list[str] | None:
+    """The fields of /proc/PID/stat after the command name (state first); None once it is gone."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+
+
 def cpu_time_s(pid: int) -> float | None:
     """CPU time (user + system, s) of a live process so far; None once it is gone. Includes its
     start-up (imports, JIT cache load), about a second: per-step figures from a short run are high."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-    except (OSError, IndexError, ValueError):
-        return None
+    fields = _proc_stat(pid)
+    return None if fields is None else (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def stepping_started(integrator_log: Path) -> bool:
@@ -415,10 +420,8 @@ def _bag_complete(bag: Path) -> bool:
 
 def _stopped(pid: int) -> bool:
     """True if the process is stopped (SIGSTOP, a debugger): state T or t in /proc."""
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] in ("T", "t")
-    except (OSError, IndexError):
-        return False
+    fields = _proc_stat(pid)
+    return fields is not None and fields[0] in ("T", "t")
 
 
 def _wait_for(cond: Any, timeout_s: float) -> None:
