@@ -38,6 +38,9 @@ from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_K
 from transmission_sim.simulate import run_metadata
 from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
 
+END_REASON_FILE = "run_end_reason"
+"""Written by the launcher into the logs before it stops the nodes of a failed run; the recorder
+records its text as the run's end (nodes/recorder.py, parameter ``end_reason_file``)."""
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "tcu_controller",
               "driveline_integrator")
 INTEGRATOR = "driveline_integrator"
@@ -238,6 +241,13 @@ def _tail(path: Path, lines: int = 6) -> str:
     return "\n    ".join(text[-lines:])
 
 
+def _error_line(log: Path) -> str:
+    """The last ``error:`` line of a node's log (else its last line), on one line."""
+    lines = _tail(log, 40).split("\n    ")
+    found = [ln for ln in lines if "error:" in ln] or lines[-1:]
+    return " ".join(found[-1].split()) if found else "no log"
+
+
 def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
               domain_id: int | None = None, discovery: str = "localhost",
               kill_after_s: dict[str, float] | None = None, realtime: bool = False,
@@ -264,7 +274,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     summary_file = logs / "integrator_summary.json"
     with_housing = scenario.housing.frf is not None
     extra = {
-        "recorder": {"bag": str(out), "final_step": n_steps - 1,
+        "recorder": {"bag": str(out), "final_step": n_steps - 1, "end_reason_file": str(logs / END_REASON_FILE),
                      "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
                      "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
         "driveline_integrator": {"summary": str(summary_file), "mode": "realtime" if realtime else "lockstep",
@@ -332,6 +342,10 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                     early = " before the run was complete" if n == "recorder" else ""
                     failures.append(f"node {n} exited with code {procs[n].returncode}{early} "
                                     f"(log {out / 'logs' / (n + '.log')}):\n    {_tail(logs / (n + '.log'))}")
+                if "recorder" not in dead:  # the recorder finalizes the bag with the cause, not "stopped by SIGINT"
+                    n = bad[0]
+                    (logs / END_REASON_FILE).write_text(
+                        f"failed: node {n} exited with code {procs[n].returncode}: {_error_line(logs / (n + '.log'))}")
                 break
             if INTEGRATOR in dead:
                 finished_at = finished_at or now
@@ -341,17 +355,18 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         if bridge is not None and bridge.poll() is None:
             bridge.send_signal(signal.SIGINT)
             _wait_proc(bridge, 10.0)
-        for name in reversed(NODE_ORDER):  # the recorder too: a run stopped early keeps what has arrived
+        for name in reversed(NODE_ORDER[1:]):  # the recorder last: it records what the others pass on as they stop
             p = procs.get(name)
             if p is not None and p.poll() is None:
                 p.send_signal(signal.SIGINT if not _stopped(p.pid) else signal.SIGKILL)  # a stopped node cannot stop itself
         deadline = time.monotonic() + NODE_STOP_WAIT_S
-        for name in reversed(NODE_ORDER):
+        for name in reversed(NODE_ORDER[1:]):
             p = procs.get(name)
-            if p is not None and p.poll() is None and name != "recorder":
+            if p is not None and p.poll() is None:
                 _wait_proc(p, max(0.0, deadline - time.monotonic()))
         rec = procs.get("recorder")
         if rec is not None and rec.poll() is None:
+            rec.send_signal(signal.SIGINT if not _stopped(rec.pid) else signal.SIGKILL)  # a run stopped early keeps what has arrived
             _wait_proc(rec, 30.0)  # finalizing the bag
         for f in files.values():
             f.close()

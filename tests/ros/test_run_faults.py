@@ -145,7 +145,8 @@ def test_lockstep_timeout_exits_3_within_the_timeout_plus_2_s(tmp_path):
     assert t_end - t_integrator <= 2.0, f"the launcher ended {t_end - t_integrator:.1f} s after the integrator"
     assert not source_left, "the stopped source was left behind"
     end, recorded, _, _ = _run_end(bag)
-    assert end == "stopped by SIGINT" and recorded > 0
+    assert end.startswith(f"failed: node driveline_integrator exited with code {EXIT_TIMEOUT}") and recorded > 0
+    assert "/engine/excitation" in end  # the bag names the cause too, not the launcher's SIGINT
 
 
 def test_recorder_killed_the_launcher_recovers_the_bag_and_says_so(tmp_path):
@@ -163,3 +164,21 @@ def test_recorder_killed_the_launcher_recovers_the_bag_and_says_so(tmp_path):
     assert end.startswith("recovered after the writer died")
     assert planned == N_STEPS and 0 < recorded and states > 0
     assert f"{recorded} of {N_STEPS} steps" in err
+
+
+def test_an_integration_failure_ends_the_run_naming_it_and_keeps_every_step_before_it(tmp_path):
+    # row 6 through the nodes: 1e4 N m on the flywheel passes the plausible-speed bound within 0.2 s
+    bag = tmp_path / "bag"
+    res = subprocess.run([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO), "--out", str(bag),
+                          "--duration", "0.2", "--set", "engine.mean_torque_nm=1e4"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)  # fmt: skip
+    assert res.returncode == 1, res.stderr
+    assert "node driveline_integrator exited with code 2" in res.stderr and "integration failed at t =" in res.stderr
+    failed_step = int(res.stderr.split("Simulator: step ")[1].split(":")[0])
+    assert 0 < failed_step < 200
+    end, recorded, planned, states = _run_end(bag)
+    assert end.startswith("failed: node driveline_integrator exited with code 2") and "beyond the plausible" in end
+    with BagReader(bag) as reader:
+        housing = reader.count("/housing/acceleration")
+    assert (recorded, planned) == (failed_step, 200)
+    assert states == housing == failed_step  # the estimator passes on what it had when the run stopped

@@ -16,12 +16,17 @@ Order inside :meth:`Simulator.step` (step k, from t_k = k*exchange_step_s to t_{
     4. advance            k += 1
 
 Time is ``(k + 1) * exchange_step_s`` (computed, not accumulated). Same inputs give bitwise the same
-outputs. A failure (non-finite state) raises :class:`ModelError` and leaves the simulator at the
-start of the failed step.
+outputs. A failure raises :class:`ModelError` and leaves the simulator at the start of the failed
+step: a state that is non-finite, or a body faster than :attr:`Simulator.speed_limit_rad_s` (no
+driveline of these papers turns a shaft at 10 times the fastest speed its model names, nor above
+20 000 rpm unless it names such a speed). The error names the sim time, the substep, the body and
+the coupling whose torque grew first within the failed step (:meth:`Simulator._diagnose` replays
+the step one substep at a time from its start).
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -39,7 +44,7 @@ from .actuation import Actuation
 from .kernel import coupling_outputs, init_modes, integrator_for
 from .signals import EngineInput, InitialState, StepOutput, TcuInput
 
-__all__ = ["Simulator", "step_counts"]
+__all__ = ["Simulator", "speed_limit", "step_counts"]
 
 _WHERE = "Simulator"
 
@@ -115,6 +120,8 @@ class Simulator:
         self.event_counts = np.zeros(N_EVENT_COUNTS, dtype=np.int64)
         self._step = 0
         self._check_stability()
+        self.speed_limit_rad_s = speed_limit(cm, np.zeros(n))
+        """Plausibility bound on every body speed (rad/s), from :func:`speed_limit` at :meth:`reset`."""
 
     # -- state ---------------------------------------------------------------------------------
     @property
@@ -166,6 +173,7 @@ class Simulator:
             slip = (w[a] if a >= 0 else 0.0) - (w[b] if b >= 0 else 0.0)
             self._md.fc_mode[j] = FRICTION_LOCKED if slip == 0.0 else (1 if slip > 0 else -1)
         init_modes(self._y, self._md, self._fs, self._args)
+        self.speed_limit_rad_s = speed_limit(self.cm, self._y[n:])
 
     def warm_up(self) -> None:
         """Compile (or load from the numba cache) every kernel by running one step on a copy."""
@@ -228,13 +236,10 @@ class Simulator:
             self.substeps_per_step // ns, self._exact, inp, self._args, self._scratch, disp, vel, acc, force,
             self.event_counts,
         )  # fmt: skip
-        if not np.all(np.isfinite(y)):
+        n = cm.n_bodies
+        if not (np.all(np.isfinite(y)) and np.abs(y[n:]).max(initial=0.0) <= self.speed_limit_rad_s):
             self.actuation.u = u_prev
-            raise ModelError(
-                _WHERE,
-                f"step {self._step}",
-                f"state became non-finite (t = {self.time_s:g} s); reduce substep_s or smoothing sigmas",
-            )
+            raise ModelError(_WHERE, f"step {self._step}", self._diagnose(inp))
         ncp = len(cm.coupling_names)
         torque = np.empty(ncp)
         loss = np.empty(ncp)
@@ -246,7 +251,6 @@ class Simulator:
             a[:] = b
         k = self._step
         self._step += 1
-        n = cm.n_bodies
         return StepOutput(
             step=k,
             time_s=(k + 1) * self.exchange_step_s,
@@ -263,6 +267,66 @@ class Simulator:
         )
 
     # -- checks --------------------------------------------------------------------------------
+    def _diagnose(self, inp: StepInputs) -> str:
+        """Why the step from the current (start) state failed: replays it one substep at a time
+        (copies; the simulator is not changed) and names the first substep whose state is
+        non-finite or too fast, the body, and the coupling whose torque grew first.
+
+        Growth of coupling c at substep i: |T_c(i)| / max(|T_c(start)|, 1e-3 max_c |T_c(start)|),
+        the reference floored so that a coupling idle at the start does not win on noise; "first"
+        is the first substep where some coupling reaches GROWTH_NAMED times its start (else the
+        largest growth at the last finite substep)."""
+        cm, n = self.cm, self.cm.n_bodies
+        y, md, fs = self._y.copy(), self._md.copy(), self._fs.copy()
+        ncp = len(cm.coupling_names)
+        torque, loss = np.empty(ncp), np.empty(ncp)
+        ev = np.zeros_like(self.event_counts)
+        one = np.empty((1, max(cm.n_meshes, 1)))
+        h = self.substep_s
+
+        def outputs() -> np.ndarray:
+            coupling_outputs(y, md, fs, inp, self._args, self._scratch, self._cmap, torque, loss)
+            return np.abs(torque)
+
+        self._advance(y, md, fs, 0, h, self.exchange_step_s, 1, self._exact, inp, self._args, self._scratch,
+                      one, one, one, one, ev)  # fmt: skip # evaluates f and the element outputs at the start
+        start = outputs()
+        ref = np.maximum(start, max(1e-3 * start.max(initial=0.0), 1e-12))
+        grew: tuple[float, int, int] | None = None  # (growth, coupling, substep) first at GROWTH_NAMED
+        last = (0.0, -1, -1)
+        bad_at, why = self.substeps_per_step - 1, "no substep failed when replayed one at a time"
+        for i in range(self.substeps_per_step):
+            self._advance(y, md, fs, 1, h, self.exchange_step_s if i == 0 else 0.0, 1, self._exact, inp,
+                          self._args, self._scratch, one, one, one, one, ev)  # fmt: skip
+            w = y[n:]
+            if not np.all(np.isfinite(y)):
+                bad = [cm.body_names[b] for b in range(n) if not (math.isfinite(y[b]) and math.isfinite(w[b]))]
+                bad_at, why = i, f"the state of body {bad[0]!r} became non-finite"
+                break
+            growth = outputs() / ref
+            c = int(np.nanargmax(np.where(np.isfinite(growth), growth, -1.0))) if ncp else -1
+            if c >= 0:
+                last = (float(growth[c]), c, i)
+                if grew is None and growth[c] >= GROWTH_NAMED:
+                    grew = last
+            b = int(np.argmax(np.abs(w)))
+            if abs(w[b]) > self.speed_limit_rad_s:
+                bad_at, why = i, (f"body {cm.body_names[b]!r} reached {w[b]:.4g} rad/s, beyond the plausible "
+                                  f"{self.speed_limit_rad_s:.4g} rad/s (Simulator.speed_limit_rad_s)")  # fmt: skip
+                break
+        t_bad = self.time_s + (bad_at + 1) * h
+        if grew is not None:
+            growth, c, i = grew
+            culprit = (f"; the torque that grew first: coupling {cm.coupling_names[c]!r}, {growth:.3g} x its value at "
+                       f"the step start by t = {self.time_s + (i + 1) * h:.9g} s")  # fmt: skip
+        else:
+            culprit = (f"; no coupling torque grew {GROWTH_NAMED:g} x within the step (largest "
+                       f"{last[0]:.3g} x{f', coupling {cm.coupling_names[last[1]]!r}' if last[1] >= 0 else ''}): "
+                       f"a steady excess rather than a blow-up, check the applied torques (engine mean torque "
+                       f"{inp.eng_mean:.4g} N m on {self.engine_body!r})")  # fmt: skip
+        return (f"integration failed at t = {t_bad:.9g} s (substep {bad_at + 1} of {self.substeps_per_step}): {why}"
+                f"{culprit}; reduce run.substep_s or check that element's parameters")  # fmt: skip
+
     def _check_stability(self) -> None:
         """Refuse a substep that RK4 cannot integrate, naming the element; warn near the limit.
 
@@ -308,6 +372,26 @@ class Simulator:
                 RuntimeWarning,
                 stacklevel=3,
             )
+
+
+GROWTH_NAMED = 10.0
+"""Torque growth within one failed step (times its value at the step start) at which a coupling is
+named as the one that grew first (:meth:`Simulator._diagnose`)."""
+
+SPEED_MARGIN = 10.0
+"""Plausible body speeds: up to this many times the fastest speed the model or its start names."""
+
+SPEED_FLOOR_RAD_S = 20000.0 * math.pi / 30.0
+"""The plausibility bound is never below 20 000 rpm (2094 rad/s), whatever the start speeds."""
+
+
+def speed_limit(cm: CompiledModel, speed_rad_s: np.ndarray) -> float:
+    """The plausible body speed bound (rad/s): SPEED_MARGIN times the fastest of the start speeds
+    ``speed_rad_s`` and the speeds the model's elements name (a speed controller's reference, the
+    top of an engine map's speed axis), and at least SPEED_FLOOR_RAD_S."""
+    named = [0.0] + [v for element in cm.model.couplings for v in element.named_speeds_rad_s()]
+    fastest = max(max(named), float(np.abs(speed_rad_s).max(initial=0.0)))
+    return max(SPEED_FLOOR_RAD_S, SPEED_MARGIN * fastest)
 
 
 RK4_LIMIT = 2.78

@@ -26,8 +26,8 @@ from transmission_sim.model import compile_scenario
 from transmission_sim.model.setup import build_housing
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
-from transmission_sim.nodes.runtime import (HeldPublisher, StopFlag, load_node_scenario, readers_parameter, run_node,
-                                            spin_batched)
+from transmission_sim.nodes.runtime import (HeldPublisher, StopFlag, drain, load_node_scenario, readers_parameter,
+                                            run_node, spin_batched)
 from transmission_sim_msgs.msg import BearingForces, DrivelineState, HousingAcceleration
 
 
@@ -80,8 +80,9 @@ class HousingEstimatorNode(Node):
             np.zeros((n, self.n_bearings, 3)) if self.n_bearings else None)
         self.complete.append((step, stamp, mesh, bearings))
 
-    def flush(self) -> None:
-        """Convolve the queued steps in one call, publish one message per step, send what is held."""
+    def flush(self, force: bool = False) -> None:
+        """Convolve the queued steps in one call, publish one message per step, send what is held
+        (``force``: at a stop, to the readers matched so far)."""
         if self.complete:
             steps = self.complete
             self.complete = []
@@ -96,11 +97,14 @@ class HousingEstimatorNode(Node):
                     HousingAcceleration, step, stamp, self.sample_period_s, names, acc[start:start + n],
                     self.housing.frf.name))
                 start += n
-        self.out.flush()
+        self.out.flush(force)
 
 
 def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
     spin_batched(executor, stop, lambda: node.received, after=node.flush)
+    drain(executor, lambda: node.received)  # steps that arrived before a stop are still estimated and sent
+    node.flush(force=True)
+    print(f"housing_estimator: stopped after {node.received} inputs", flush=True)
 
 
 def main(args: list[str] | None = None) -> None:

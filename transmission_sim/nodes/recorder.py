@@ -10,13 +10,15 @@ The bag is finalized (metadata.yaml written) when the last step has arrived on e
 kept, and ``custom_data`` says how the run ended and how many steps were recorded whole
 (``bag/run_end.py``). Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
 exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated), ``custom_data``
-(JSON object of strings for metadata.yaml).
+(JSON object of strings for metadata.yaml), ``end_reason_file`` (a file the launcher writes the cause
+of a failed run into before it stops the nodes: a stop by signal is then recorded as that failure).
 """
 
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 from rclpy.node import Node
@@ -48,6 +50,7 @@ class Recorder(Node):
         self.final_step = int(self.declare_parameter("final_step", -1).value)
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
         custom = json.loads(str(self.declare_parameter("custom_data", "{}").value))
+        self.end_reason_file = str(self.declare_parameter("end_reason_file", "").value)
         self.complete_topics = [t for t in complete.split(",") if t]
         if not path:
             raise ValueError("parameter 'bag': no output directory given")
@@ -95,6 +98,9 @@ def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
         for _ in range(5):
             executor.spin_once(timeout_sec=0.01)
         end = f"stopped by {stop.signal_name}" if stop.is_set else "stopped"
+        reason = _read_reason(node.end_reason_file)
+        if stop.is_set and reason:
+            end = reason  # the launcher stopped the run because a node failed: that is how it ended
     finally:
         if node.complete() or (node.final_step < 0 and stop.is_set):  # open-ended: complete when stopped
             end = COMPLETE
@@ -104,6 +110,14 @@ def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
         node.writer.finalize()
         counts = {t: node.writer.count(t) for t in CLASSES}
         print(f"recorder: bag finalized: {counts}", flush=True)
+
+
+def _read_reason(path: str) -> str:
+    """The one-line cause of a failed run the launcher left in ``path`` ('' if none)."""
+    try:
+        return " ".join(Path(path).read_text(errors="replace").split()) if path else ""
+    except OSError:
+        return ""
 
 
 def main(args: list[str] | None = None) -> None:

@@ -22,6 +22,7 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy_impl
 from rclpy.experimental import EventsExecutor
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
@@ -122,11 +123,14 @@ class HeldPublisher:
     def publish(self, msg: Any) -> None:
         self.pending.append(msg)
 
-    def flush(self) -> None:
-        if self.pending and self.ready():
+    def flush(self, force: bool = False) -> None:
+        """Send what is held once the readers are matched (``force``: at a stop, to whoever is)."""
+        if self.pending and (force or self.ready()):
             for msg in self.pending:
                 self.pub.publish(msg)
             self.pending.clear()
+        if force:  # the process ends next: reliable samples not yet acknowledged would be lost with it
+            self.pub.wait_for_all_acked(Duration(seconds=1.0))
 
 
 def readers_parameter(node: Node) -> tuple[str, ...]:
@@ -165,6 +169,17 @@ def spin_batched(executor: Any, stop: StopFlag, counter: Callable[[], int], paus
             if counter() == before:
                 break
         after()
+
+
+def drain(executor: Any, counter: Callable[[], int], quiet_s: float = 0.05, limit_s: float = 0.5) -> None:
+    """After a stop: handle what has already arrived (until nothing came for ``quiet_s``, at most
+    ``limit_s``), so that a node stopped at the end of a failed run still passes on its inputs."""
+    end = time.monotonic() + limit_s
+    last, quiet_since = counter(), time.monotonic()
+    while time.monotonic() < end and time.monotonic() - quiet_since < quiet_s:
+        executor.spin_once(timeout_sec=0.01)
+        if counter() != last:
+            last, quiet_since = counter(), time.monotonic()
 
 
 def run_node(make_node: Callable[[StopFlag], Node], loop: Callable[[Node, Any, StopFlag], None],

@@ -120,6 +120,8 @@ class Element(ABC):
     - ``mean_torques(speed)`` (``initial.py``): external mean torque on bodies at the given speeds;
       ``static_edge()`` / ``static_deflection()``: how a deflection element carries a static load;
       ``FIXED_RATIO = False`` marks elements under which no static equilibrium is solved.
+    - ``named_speeds_rad_s()`` (``simulator.speed_limit``, the plausibility bound): speeds the
+      element's parameters name (a controller's reference, the top of a map's speed axis).
     """
 
     TYPE: ClassVar[str]
@@ -146,6 +148,9 @@ class Element(ABC):
 
     def mean_torques(self, speed_rad_s: Mapping[str, float]) -> list[tuple[str, float]]:  # noqa: ARG002
         return []
+
+    def named_speeds_rad_s(self) -> tuple[float, ...]:
+        return ()
 
     def static_edge(self) -> tuple[str, float, str, float] | None:
         """``(body_a, c_a, body_b, c_b)`` of a deflection q = c_a theta_a + c_b theta_b that carries a

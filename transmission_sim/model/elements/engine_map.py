@@ -135,6 +135,9 @@ class EngineMap(NlElement):
         head = (float(len(self.speed_axis_rad_s)), float(len(self.throttle_axis)))
         return (*head, *self.speed_axis_rad_s, *self.throttle_axis, *flat)
 
+    def named_speeds_rad_s(self) -> tuple[float, ...]:
+        return (self.speed_axis_rad_s[-1],)  # the top of the axis: the map covers the speeds the run reaches
+
     def torque_nm(self, speed_rad_s: float, throttle: float) -> float:
         """Engine torque T_e (N m) at ``speed_rad_s`` and ``throttle``, plain Python (tests, setup)."""
         p = np.array(self.kernel_row())

@@ -64,6 +64,9 @@ class SpeedController(NlElement):
         """(c, omega_ref) - the ``p`` of :func:`speed_controller_torque`."""
         return (self.gain_nms_rad, self.reference_speed_rad_s)
 
+    def named_speeds_rad_s(self) -> tuple[float, ...]:
+        return (abs(self.reference_speed_rad_s),)
+
 
 @njit(cache=True, _nrt=False)
 def speed_controller_torque(d, wa, wb, p, u):  # noqa: ARG001 - d, wb, u unused (uniform nl signature)
