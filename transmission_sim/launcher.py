@@ -15,7 +15,7 @@ the same way; if this process dies without a word (SIGKILL), every node gets SIG
 kernel (PR_SET_PDEATHSIG). Only processes started here are signalled, by PID.
 
 DDS: every child gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (unless ``discovery="subnet"``)
-and the run's own ROS_DOMAIN_ID.
+with the loopback Fast DDS profile (nodes/dds_profile.py), and the run's own ROS_DOMAIN_ID.
 """
 
 from __future__ import annotations
@@ -35,8 +35,9 @@ from typing import Any
 import yaml
 
 from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_KEY
-from transmission_sim.simulate import run_metadata
+from transmission_sim.nodes.dds_profile import apply_localhost_profile
 from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
+from transmission_sim.simulate import run_metadata
 
 END_REASON_FILE = "run_end_reason"
 """Written by the launcher into the logs before it stops the nodes of a failed run; the recorder
@@ -158,6 +159,7 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     env = dict(os.environ)
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET" if discovery == "subnet" else "LOCALHOST"
+    apply_localhost_profile(env)  # receive sockets on 127.0.0.1, not 0.0.0.0 (nodes/dds_profile.py)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     env["PYTHONUNBUFFERED"] = "1"
     # One BLAS thread per node: five processes share the cores, and idle OpenBLAS worker threads

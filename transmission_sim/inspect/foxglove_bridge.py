@@ -38,6 +38,7 @@ from collections import Counter
 from typing import Any
 
 from transmission_sim.inspect.errors import InspectError
+from transmission_sim.nodes.dds_profile import apply_localhost_profile
 from transmission_sim.inspect.stats import cdr_stamp_ns
 
 __all__ = ["DEFAULT_PORT", "FoxgloveBridge", "add_arguments", "main", "run_bridge"]
@@ -178,6 +179,7 @@ def run_bridge(args: argparse.Namespace) -> int:
         raise InspectError(f"--port {args.port}: not a TCP port")
     topics = _select_topics(args.topic)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    apply_localhost_profile(os.environ)  # DDS receive sockets on 127.0.0.1 (nodes/dds_profile.py)
     if args.domain_id is not None:
         if not 0 <= args.domain_id <= 232:
             raise InspectError(f"--domain-id {args.domain_id}: must be 0..232")

@@ -23,6 +23,7 @@ from collections.abc import Callable
 from typing import Any
 
 from transmission_sim.inspect.errors import InspectError
+from transmission_sim.nodes.dds_profile import apply_localhost_profile
 
 __all__ = ["DISCOVERY_TIMEOUT_S", "HIDDEN_TOPICS", "GraphSession", "import_message", "inspector_qos"]
 
@@ -92,6 +93,7 @@ class GraphSession:
 
     def __enter__(self) -> GraphSession:
         os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        apply_localhost_profile(os.environ)  # DDS receive sockets on 127.0.0.1 (nodes/dds_profile.py)
         if self.domain_id is not None:
             if not 0 <= self.domain_id <= 232:
                 raise InspectError(f"--domain-id {self.domain_id}: must be 0..232")

@@ -10,6 +10,7 @@ exit with code 2, a lockstep timeout with 3, any other failure with 1.
 from __future__ import annotations
 
 import json
+import os
 import signal
 import sys
 import threading
@@ -20,13 +21,14 @@ from typing import Any
 
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy_impl
-from rclpy.experimental import EventsExecutor
 from rclpy.duration import Duration
+from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy_impl
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from transmission_sim.model import ModelError, load_scenario
+from transmission_sim.nodes.dds_profile import apply_localhost_profile
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -186,6 +188,7 @@ def run_node(make_node: Callable[[StopFlag], Node], loop: Callable[[Node, Any, S
              name: str, args: list[str] | None = None) -> int:
     """Start rclpy, build the node, run ``loop(node, executor, stop)``, clean up; return exit code."""
     stop = StopFlag()
+    apply_localhost_profile(os.environ)  # however the node is started (dds_profile.py)
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except _rclpy_impl.RCLError as err:  # e.g. a -p value that is not YAML: bad input, not a crash
