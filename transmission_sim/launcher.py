@@ -37,6 +37,7 @@ import yaml
 from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_KEY
 from transmission_sim.nodes.dds_profile import apply_localhost_profile
 from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
+from transmission_sim.nodes.proc_stat import cpu_time_s, peak_rss_mb, proc_stat
 from transmission_sim.simulate import run_metadata
 
 END_REASON_FILE = "run_end_reason"
@@ -199,32 +200,6 @@ def lower_priority(pid: int, nice: int) -> None:
         pass
 
 
-def peak_rss_mb(pid: int) -> float | None:
-    """Peak resident set size (VmHWM) of a live process, MB; None once it is gone."""
-    try:
-        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024.0
-    except OSError:
-        return None
-    return None
-
-
-def _proc_stat(pid: int) -> list[str] | None:
-    """The fields of /proc/PID/stat after the command name (state first); None once it is gone."""
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except (OSError, IndexError):
-        return None
-
-
-def cpu_time_s(pid: int) -> float | None:
-    """CPU time (user + system, s) of a live process so far; None once it is gone. Includes its
-    start-up (imports, JIT cache load), about a second: per-step figures from a short run are high."""
-    fields = _proc_stat(pid)
-    return None if fields is None else (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
 def stepping_started(integrator_log: Path) -> bool:
     """True once the integrator has logged its first step (lockstep) or the start of its pacing
     (realtime), i.e. once every peer has matched and messages flow."""
@@ -301,6 +276,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     try:
         for name in node_set(scenario):
             files[name] = open(logs / f"{name}.log", "wb")
+            if name == INTEGRATOR:  # started last: it reports every node's CPU headroom on /diagnostics
+                extra[name]["peers"] = ",".join(f"{n}:{p.pid}" for n, p in procs.items())
             procs[name] = subprocess.Popen(
                 node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),
                 stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL,
@@ -437,7 +414,7 @@ def _bag_complete(bag: Path) -> bool:
 
 def _stopped(pid: int) -> bool:
     """True if the process is stopped (SIGSTOP, a debugger): state T or t in /proc."""
-    fields = _proc_stat(pid)
+    fields = proc_stat(pid)
     return fields is not None and fields[0] in ("T", "t")
 
 

@@ -37,9 +37,19 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
     assert all(0.0 < ms < 2 * wall_per_step_ms + 1e3 * 5.0 / n for ms in summary.cpu_per_step_ms.values())
     assert "CPU per step" in summary.to_text()
     with BagReader(tmp_path / "bag") as reader:
-        keys = {kv.key for _, _, msg in reader.messages(["/diagnostics"]) for st in msg.status for kv in st.values}
+        values = [(kv.key, kv.value) for _, _, msg in reader.messages(["/diagnostics"]) for st in msg.status
+                  for kv in st.values]  # fmt: skip
         steps = [m.step for _, _, m in reader.messages(["/driveline/state"])]
+    keys = {k for k, _ in values}
     assert {"real_time_factor", "overruns", "jitter_p99_ms", "late_inputs /tcu/command"} <= keys
+    # /diagnostics: every node's CPU per step and headroom = 1 - CPU per step / period, over the last second
+    for node in summary.cpu_per_step_ms:
+        assert {f"cpu_per_step_ms {node}", f"headroom {node}"} <= keys, node
+        for k, v in values:
+            if k == f"cpu_per_step_ms {node}":
+                cpu_ms = float(v)
+            elif k == f"headroom {node}":
+                assert float(v) == pytest.approx(1.0 - cpu_ms / 4.0, abs=1e-3)  # 4 ms period
     assert steps == list(range(n))
     # the settings a paced run depends on, as in effect (issue 16), with the throttling read from /proc
     setup = next(line for line in (tmp_path / "bag" / "logs" / "driveline_integrator.log").read_text().splitlines()

@@ -31,7 +31,9 @@ it (counted late for that topic); an external TCU's newest command is used whate
 /diagnostics (level WARN). ``rt_priority`` > 0 asks for SCHED_FIFO and
 ``cpu`` >= 0 pins the process; the log says when the OS refuses. Counters (real-time factor,
 overruns, dropped deadlines, late inputs per topic, jitter p50/p99/max) go to /diagnostics about
-once a second and into the summary.
+once a second and into the summary. In both modes /diagnostics also carries, per node, its CPU
+time per exchange step over the last second and its headroom, 1 - CPU per step / period
+(``proc_stat.CpuWindow``; the nodes are this process and ``peers``, "name:pid,..." from the launcher).
 
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
 publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
@@ -59,6 +61,7 @@ from transmission_sim.bag import cdr
 from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.diagnostics import diagnostic_array
+from transmission_sim.nodes.proc_stat import CpuWindow
 from transmission_sim.nodes.pacing import POLICIES, RealtimePacer, take_input
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
@@ -76,6 +79,14 @@ GC_SLACK_S = 0.0005
 """... but only when the next deadline is at least this far away (s)."""
 
 
+
+def _name_pid(item: str) -> tuple[str, int]:
+    """("name", pid) of one ``peers`` entry "name:pid"; ModelError naming the parameter otherwise."""
+    name, _, pid = item.partition(":")
+    if not name or not pid.isdigit():
+        raise ModelError("driveline_integrator", "parameter 'peers'", f"entry {item!r} is not name:pid")
+    return name, int(pid)
+
 class DrivelineIntegrator(Node):
     def __init__(self, stop: StopFlag) -> None:
         super().__init__("driveline_integrator")
@@ -91,6 +102,9 @@ class DrivelineIntegrator(Node):
         self.late_policy = str(self.declare_parameter("late_policy", "catch_up").value)
         self.rt_priority = int(self.declare_parameter("rt_priority", 0).value)
         self.cpu = int(self.declare_parameter("cpu", -1).value)
+        peers = str(self.declare_parameter("peers", "").value)  # "name:pid,...": the other nodes of the run
+        pids = dict(_name_pid(item) for item in peers.split(",") if item)
+        self.cpu_window = CpuWindow({**pids, "driveline_integrator": os.getpid()}, self.scenario.run.exchange_step_s)
         if self.mode not in ("lockstep", "realtime"):
             raise ModelError("driveline_integrator", "parameter 'mode'", f"{self.mode!r} is neither 'lockstep' nor 'realtime'")
         if self.late_policy not in POLICIES:
@@ -273,6 +287,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     connect_s = t_start - t_connect
     node.input_wait_s = 0.0  # the wait for step 0 is start-up, not an input wait of the stepping
     next_diag = t_start + 1.0
+    node.cpu_window.sample(0)  # the CPU shares on /diagnostics count from the first step, not the start-up
     for k in range(node.n_steps):
         if stop.is_set:
             break
@@ -292,7 +307,8 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", "lockstep", {
                 "steps": done, "sim_time_s": done * node.step_ns / convert.NS_PER_S,
                 "wall_time_s": round(wall, 3),
-                "real_time_factor": round(done * node.step_ns / convert.NS_PER_S / wall, 4)}))
+                "real_time_factor": round(done * node.step_ns / convert.NS_PER_S / wall, 4),
+                **node.cpu_window.sample(done)}))
     wall = time.monotonic() - t_start
     sim_s = done * node.step_ns / convert.NS_PER_S
     return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
@@ -379,6 +395,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     gc.freeze()
     gc.disable()
     node.get_logger().info("first step inputs held; pacing starts")
+    node.cpu_window.sample(0)  # the CPU shares on /diagnostics count from the first step, not the start-up
     pacer.start(time.monotonic())
     next_diag = pacer.deadline(0) + 1.0
     for k in range(node.n_steps):
@@ -414,6 +431,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
                       "jitter_p50_ms": round(ps.jitter_p50_ms, 3), "jitter_p99_ms": round(ps.jitter_p99_ms, 3),
                       "jitter_max_ms": round(ps.jitter_max_ms, 3)}
             values.update({f"late_inputs {t}": n for t, n in late.items()})
+            values.update(node.cpu_window.sample(ps.steps))
             level = DiagnosticStatus.WARN if silent else DiagnosticStatus.OK
             message = ("silent: " + ", ".join(sorted(silent))) if silent else "realtime"
             node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", message, values, level))
