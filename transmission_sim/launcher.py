@@ -38,7 +38,7 @@ from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_K
 from transmission_sim.nodes.dds_profile import apply_localhost_profile
 from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
 from transmission_sim.nodes.proc_stat import cpu_time_s, peak_rss_mb, proc_stat
-from transmission_sim.simulate import run_metadata
+from transmission_sim.simulate import run_metadata, run_topics
 
 END_REASON_FILE = "run_end_reason"
 """Written by the launcher into the logs before it stops the nodes of a failed run; the recorder
@@ -252,6 +252,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     with_housing = scenario.housing.frf is not None
     extra = {
         "recorder": {"bag": str(out), "final_step": n_steps - 1, "end_reason_file": str(logs / END_REASON_FILE),
+                     "topics": ",".join(run_topics(scenario)),
                      "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
                      "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
         "driveline_integrator": {"summary": str(summary_file), "mode": "realtime" if realtime else "lockstep",

@@ -50,6 +50,19 @@ class SimulateSummary:
         return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
 
+def run_topics(scenario: Any) -> list[str]:
+    """The topics a run of ``scenario`` publishes and records, in :data:`TOPICS` order: every run
+    has the clock, inputs, state and (nodes only) diagnostics; ``/driveline/bearing_forces`` only
+    with a model ``geometry:`` (000 eq. 2-3), ``/housing/acceleration`` only with ``housing.frf``.
+    No topic is created that could never carry a message (issue 12)."""
+    absent = set()
+    if scenario.model.geometry is None:
+        absent.add("/driveline/bearing_forces")
+    if scenario.housing.frf is None:
+        absent.add("/housing/acceleration")
+    return [t for t in TOPICS if t not in absent]
+
+
 def run_metadata(scenario: Any, overrides: dict[str, Any] | None = None) -> dict[str, str]:
     """``custom_data`` written into metadata.yaml of every bag: what made it, how to index it."""
     return {
@@ -82,10 +95,9 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
     interrupted = False
     t0 = time.monotonic()
     with BagWriter(out) as writer:
-        topics = ["/clock", "/engine/excitation", "/tcu/command", "/driveline/state"]
-        topics += ["/driveline/bearing_forces"]  # as the recorder: the topic exists, empty without a geometry
-        for topic in topics + (["/housing/acceleration"] if housing is not None else []):
-            writer.add_topic(topic, TOPICS[topic])
+        for topic in run_topics(scenario):  # as the recorder, but /diagnostics, which only nodes publish
+            if topic != "/diagnostics":
+                writer.add_topic(topic, TOPICS[topic])
         for key, value in run_metadata(scenario, overrides).items():
             writer.set_custom_data(key, value)
         end = COMPLETE

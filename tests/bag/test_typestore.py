@@ -39,8 +39,8 @@ def test_message_definition_concatenates_dependencies() -> None:
     text = message_definition("transmission_sim_msgs/msg/DrivelineState")
     assert text.startswith("std_msgs/Header header\nuint64 step\n")
     sep = "=" * 80 + "\n"
-    assert sep + "MSG: std_msgs/msg/Header\n" in text
-    assert sep + "MSG: builtin_interfaces/msg/Time\n" in text
+    assert sep + "MSG: std_msgs/Header\n" in text
+    assert sep + "MSG: builtin_interfaces/Time\n" in text
 
 
 def test_type_hash_is_rihs01() -> None:

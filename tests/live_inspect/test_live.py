@@ -163,9 +163,73 @@ def test_foxglove_bridge(live_run):
         assert (c["encoding"], c["schemaName"], c["schemaEncoding"]) == ("cdr", msgtype, "ros2msg")
         assert c["schema"] == message_definition(msgtype)
     assert "float64[] speed_rad_s" in channels["/driveline/state"]["schema"]
-    assert "MSG: std_msgs/msg/Header" in channels["/driveline/state"]["schema"]
+    assert "MSG: std_msgs/Header\n" in channels["/driveline/state"]["schema"]
     op, sub_id, log_time = struct.unpack_from("<BIQ", frame, 0)
     assert sub_id == 7
     msg = typestore().deserialize_cdr(frame[13:], "transmission_sim_msgs/msg/DrivelineState")
     assert log_time == msg.step * 1_000_000  # log time = sim-time stamp of the step
     assert list(msg.body_names)[0] == "flywheel"
+
+
+async def _first_frame_per_channel(port, want, timeout_s=30.0):
+    """Subscribe to every advertised channel; the advertised channels and, per topic in ``want``,
+    the first MessageData frame's (log time, CDR payload)."""
+    import websockets
+
+    async with websockets.connect(f"ws://127.0.0.1:{port}",
+                                  subprotocols=["foxglove.sdk.v1", "foxglove.websocket.v1"]) as ws:
+        channels, frames, by_sub = {}, {}, {}
+        deadline = time.monotonic() + timeout_s
+        while set(frames) < want and time.monotonic() < deadline:
+            msg = await asyncio.wait_for(ws.recv(), timeout_s)
+            if isinstance(msg, bytes):
+                if msg[0] == 0x01:  # MessageData: op, subscription id, log time, payload
+                    _, sub_id, log_time = struct.unpack_from("<BIQ", msg, 0)
+                    frames.setdefault(by_sub[sub_id], (log_time, msg[13:]))
+                continue
+            data = json.loads(msg)
+            if data["op"] == "advertise":
+                new = [c for c in data["channels"] if c["topic"] not in channels]
+                channels.update({c["topic"]: c for c in new})
+                by_sub.update({100 + c["id"]: c["topic"] for c in new})
+                await ws.send(json.dumps({"op": "subscribe",
+                                          "subscriptions": [{"id": 100 + c["id"], "channelId": c["id"]} for c in new]}))
+        return channels, frames
+
+
+def test_foxglove_decoders_read_the_bridge_as_mcap_ros2_does(live_run, foxglove_decoder, tmp_path):
+    """Foxglove's own decoders, given the schemas the bridge advertises, decode a frame of every
+    topic the run publishes to the values mcap_ros2 decodes from the same schema and bytes."""
+    import base64
+
+    from foxglove_decoders import assert_same, foxglove_decode, from_foxglove, plain
+    from mcap.records import Schema
+    from mcap_ros2.decoder import DecoderFactory
+
+    from transmission_sim.model import load_scenario
+    from transmission_sim.simulate import run_topics
+
+    want = set(run_topics(load_scenario(SCENARIO)))
+    bridge = subprocess.Popen([sys.executable, "-m", "transmission_sim.inspect.foxglove_bridge", "--port", "0"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
+    try:
+        first = bridge.stdout.readline()
+        port = int(first.split("ws://127.0.0.1:")[1].split()[0])
+        channels, frames = asyncio.run(_first_frame_per_channel(port, want))
+    finally:
+        bridge.send_signal(signal.SIGINT)
+        bridge.communicate(timeout=30)
+    assert set(frames) == want
+    request = {"channels": {t: {"schemaName": channels[t]["schemaName"], "schema": channels[t]["schema"]}
+                            for t in frames},
+               "frames": [{"topic": t, "log_time_ns": lt, "cdr_base64": base64.b64encode(cdr).decode()}
+                          for t, (lt, cdr) in sorted(frames.items())]}
+    (tmp_path / "frames.json").write_text(json.dumps(request))
+    decoded = foxglove_decode(foxglove_decoder, "frames", tmp_path / "frames.json")
+    factory = DecoderFactory()  # caches a decoder per schema id: the channel ids are unique
+    assert [d["topic"] for d in decoded] == sorted(frames)
+    for d in decoded:
+        c = channels[d["topic"]]
+        decode = factory.decoder_for("cdr", Schema(id=c["id"], name=c["schemaName"], encoding="ros2msg",
+                                                   data=c["schema"].encode()))
+        assert_same(from_foxglove(d["value"]), plain(decode(frames[d["topic"]][1])), d["topic"])

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import functools
 import os
-import re
 from pathlib import Path
 from typing import Final
 
@@ -27,7 +26,9 @@ from transmission_sim.bag.errors import BagError
 __all__ = [
     "MSG_PACKAGE",
     "MSG_NAMES",
+    "STEP_DEPTH",
     "TOPICS",
+    "TOPIC_DEPTH",
     "find_msg_dir",
     "message_definition",
     "type_hash",
@@ -57,12 +58,16 @@ TOPICS: Final[dict[str, str]] = {
 }
 """Topic name -> message type of every topic the simulator publishes and records."""
 
+STEP_DEPTH: Final = 10_000
+"""History depth (KEEP_LAST, RELIABLE, VOLATILE) of every step topic: deep enough that no step is
+lost while a slower reader (the recorder) catches up (nodes/qos.py)."""
+
+TOPIC_DEPTH: Final[dict[str, int]] = {**{t: STEP_DEPTH for t in TOPICS}, "/diagnostics": 100}
+"""History depth each simulator topic is published with; the bags record it as the offered QoS."""
+
 
 _PACKAGE_DIR: Final = Path(__file__).resolve().parent
 """``transmission_sim/bag``; the repository root is two levels up in a checkout."""
-
-
-_MSG_HEADER: Final = re.compile(r"^MSG: ([A-Za-z0-9_]+)/([A-Za-z0-9_]+)$", re.MULTILINE)
 
 
 def _has_all_msgs(directory: Path) -> bool:
@@ -140,9 +145,15 @@ def message_definition(msgtype: str) -> str:
 
     The format is the one rosbag2's MCAP storage plugin embeds as schema data (encoding
     ``ros2msg``, rosbag2 docs/message_definition_encoding.md): the type's own text, then for each
-    dependency a line of 80 ``=``, a line ``MSG: pkg/msg/Type`` and that type's text. The texts
-    are regenerated from the parsed types (comments are not kept; field types keep the short
+    dependency a line of 80 ``=``, a line ``MSG: pkg/Type`` and that type's text. The texts are
+    regenerated from the parsed types (comments are not kept; field types keep the short
     ``pkg/Type`` form of .msg files).
+
+    The dependency headers name ``pkg/Type`` as the fields do: Foxglove's decoders
+    (``@foxglove/rosmsg``) look a field's type up by that exact name and refuse
+    ``MSG: pkg/msg/Type`` ("Expected 1 top level type definition for 'std_msgs/Header' but
+    found 0"), while ``mcap_ros2``, rosbags and rosbag2 read both forms (issue 12;
+    tests/bag/test_foxglove_decode.py decodes every channel with Foxglove's own packages).
 
     Raises:
         BagError: ``msgtype`` is not in the typestore.
@@ -153,8 +164,7 @@ def message_definition(msgtype: str) -> str:
         raise BagError(f"unknown message type {msgtype!r}") from err
     except Exception as err:
         raise BagError(f"cannot generate message definition of {msgtype!r}: {err}") from err
-    # rosbags writes dependency headers as "MSG: pkg/Type"; rosbag2 writes "MSG: pkg/msg/Type".
-    return _MSG_HEADER.sub(r"MSG: \1/msg/\2", text)
+    return text
 
 
 def type_hash(msgtype: str) -> str:

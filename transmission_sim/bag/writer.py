@@ -29,22 +29,24 @@ raise :class:`BagError`.
 from __future__ import annotations
 
 import contextlib
+import re
 import struct
 import threading
 from binascii import crc32
 from collections.abc import Iterator
+from io import BytesIO
 from pathlib import Path
 from types import TracebackType
 from typing import Final, Literal
 
-from rosbags.interfaces import Connection, Qos, QosDurability, QosHistory, QosLiveliness
+from rosbags.interfaces import Connection, ConnectionExtRosbag2, Qos, QosDurability, QosHistory, QosLiveliness
 from rosbags.interfaces import QosReliability, QosTime
 from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 from rosbags.rosbag2.errors import WriterError
-from rosbags.rosbag2.storage_mcap import McapWriter
+from rosbags.rosbag2.storage_mcap import Channel, McapWriter, write_channel, write_string
 
 from transmission_sim.bag.errors import BagError
-from transmission_sim.bag.typestore import TOPICS, message_definition, type_hash, typestore
+from transmission_sim.bag.typestore import TOPIC_DEPTH, TOPICS, message_definition, type_hash, typestore
 
 __all__ = ["BagWriter", "DEFAULT_QOS", "METADATA_VERSION"]
 
@@ -64,8 +66,21 @@ DEFAULT_QOS: Final = Qos(
     liveliness_lease_duration=_INFINITE,
     avoid_ros_namespace_conventions=False,
 )
-"""Offered QoS recorded for a topic unless :meth:`BagWriter.add_topic` is given one (the rclpy
-publisher default: reliable, volatile, keep last 10)."""
+"""Offered QoS recorded for a topic that is not a simulator topic, unless :meth:`BagWriter.add_topic`
+is given one (the rclpy publisher default: reliable, volatile, keep last 10)."""
+
+ROS_DISTRO: Final = "jazzy"
+"""``ros_distro`` of metadata.yaml and of the MCAP ``rosbag2`` metadata record, as rosbag2 writes
+it (rosbags writes ``rosbags``)."""
+
+
+def offered_qos(topic: str) -> Qos:
+    """The QoS the simulator's publishers of ``topic`` offer (:data:`DEFAULT_QOS` with the topic's
+    history depth, :data:`~transmission_sim.bag.typestore.TOPIC_DEPTH`); :data:`DEFAULT_QOS` for
+    any other topic."""
+    if topic not in TOPIC_DEPTH:
+        return DEFAULT_QOS
+    return DEFAULT_QOS._replace(depth=TOPIC_DEPTH[topic])  # a NamedTuple
 
 
 _CHUNK_CRC_OFFSET: Final = 1 + 8 + 24
@@ -87,8 +102,44 @@ class _CrcMcapWriter(McapWriter):
         self.bio.seek(end)
 
 
+    def add_connection(self, connection: Connection, offered_qos_profiles: str) -> None:
+        """As rosbags, plus the channel metadata ``topic_type_hash`` (RIHS01) that rosbag2's MCAP
+        storage writes next to ``offered_qos_profiles``."""
+        metadata = BytesIO()  # a map<string, string> (MCAP Channel op 0x04), its length written by write_channel
+        entries = [("offered_qos_profiles", offered_qos_profiles)]
+        entries += [("topic_type_hash", connection.digest)] if connection.digest else []
+        for key, value in entries:
+            write_string(metadata, key)
+            write_string(metadata, value)
+        ext = connection.ext
+        assert isinstance(ext, ConnectionExtRosbag2)
+        self.channels.append(Channel(connection.id, connection.msgtype, connection.topic, ext.serialization_format,
+                                     metadata.getvalue()))
+        self.channel_stats[connection.id] = 0
+        write_channel(self.chunk.bio, self.channels[-1], self.schemas)
+
+    def close(self, version: int, metadata: str) -> None:
+        super().close(version, _rosbag2_distro(metadata))
+
+
+def _rosbag2_distro(metadata: str) -> str:
+    """rosbags' metadata YAML with rosbag2's ``ros_distro`` (:data:`ROS_DISTRO`)."""
+    return _ROSBAGS_DISTRO.sub(rf"\1ros_distro: {ROS_DISTRO}", metadata)
+
+
+_ROSBAGS_DISTRO: Final = re.compile(r"^( *)ros_distro: rosbags$", re.MULTILINE)
+
+
 class _Writer(Writer):
     STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _CrcMcapWriter}
+
+    def close(self) -> None:
+        """As rosbags, with ``ros_distro`` :data:`ROS_DISTRO` in metadata.yaml too."""
+        super().close()
+        text = self.metapath.read_text("utf8")
+        tmp = self.metapath.with_suffix(".yaml.tmp")
+        tmp.write_text(_rosbag2_distro(text), "utf8")
+        tmp.replace(self.metapath)
 
 
 class BagWriter:
@@ -252,7 +303,7 @@ class BagWriter:
                     msgdef=message_definition(msgtype),
                     rihs01=type_hash(msgtype),
                     serialization_format="cdr",
-                    offered_qos_profiles=[qos or DEFAULT_QOS],
+                    offered_qos_profiles=[qos or offered_qos(topic)],
                 )
             except WriterError as err:
                 raise BagError(f"{self.path}: topic {topic!r}: {err}") from err

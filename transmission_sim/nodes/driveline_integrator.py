@@ -134,7 +134,8 @@ class DrivelineIntegrator(Node):
 
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
         self.state_pub = self.create_publisher(DrivelineState, "/driveline/state", STEP_QOS)
-        self.bearing_pub = self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS)
+        self.bearing_pub = (None if self.bearing_map is None else  # no geometry: the topic does not exist
+                            self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS))
         self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
         self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS)
         self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS)
@@ -234,7 +235,7 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     # exits right after its last publish can take that sample with it (a closed-loop run's recorder
     # missed the last /driveline/state under load), so wait until every reader has acknowledged it
     unacked = [p.topic_name for p in (node.clock_pub, node.state_pub, node.bearing_pub)
-               if not p.wait_for_all_acked(Duration(seconds=node.timeout_s))]
+               if p is not None and not p.wait_for_all_acked(Duration(seconds=node.timeout_s))]
     if unacked:
         log.warning(f"not acknowledged by every reader within {node.timeout_s:g} s: {', '.join(unacked)}")
     summary.update(steps_planned=node.n_steps, mode=node.mode, input_wait_s=node.input_wait_s,
@@ -256,7 +257,7 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> 
         node.rejected_commands += 1
         node.get_logger().error(f"/tcu/command rejected, holding the previous command: {err.key}: {err.what}")
         out = node.sim.step(ex, None)
-    if node.bearing_map is not None:  # bearing reactions (000 eq. 2-3); before the state, which ends a run
+    if node.bearing_pub is not None:  # bearing reactions (000 eq. 2-3); before the state, which ends a run
         forces = step_bearing_forces(node.bearing_map, node.model.coupling_names, out)
         node.bearing_pub.publish(convert.bearing_forces_msg(
             BearingForces, k * node.step_ns, k, out.sample_period_s, node.bearing_map.bearing_names, forces))

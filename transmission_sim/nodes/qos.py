@@ -6,7 +6,7 @@ Lockstep traffic is reliable with a deep history so that no step is lost while a
 
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-STEP_DEPTH = 10_000
+from transmission_sim.bag.typestore import STEP_DEPTH, TOPIC_DEPTH  # the bags record these depths
 
 STEP_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
@@ -16,6 +16,6 @@ STEP_QOS = QoSProfile(
 
 DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
-    depth=100,
+    depth=TOPIC_DEPTH["/diagnostics"],
     reliability=ReliabilityPolicy.RELIABLE,
 )

@@ -1,8 +1,8 @@
-"""recorder: raw subscriptions of every simulator topic -> one rosbag2 MCAP bag.
+"""recorder: raw subscriptions of the run's simulator topics -> one rosbag2 MCAP bag.
 
 Ports: inputs /clock, /engine/excitation, /tcu/command, /driveline/state,
-/driveline/bearing_forces, /housing/acceleration, /diagnostics, all subscribed raw (serialized
-CDR), so recording costs no deserialization. log_time = sim time: the message's header stamp
+/driveline/bearing_forces, /housing/acceleration, /diagnostics (parameter ``topics``: the ones
+this run publishes, ``simulate.run_topics``), all subscribed raw (serialized CDR), so recording costs no deserialization. log_time = sim time: the message's header stamp
 (the /clock time for /clock), read straight from the CDR bytes.
 
 The bag is finalized (metadata.yaml written) when the last step has arrived on every
@@ -51,6 +51,10 @@ class Recorder(Node):
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
         custom = json.loads(str(self.declare_parameter("custom_data", "{}").value))
         self.end_reason_file = str(self.declare_parameter("end_reason_file", "").value)
+        topics = [t for t in str(self.declare_parameter("topics", ",".join(CLASSES)).value).split(",") if t]
+        unknown = [t for t in topics if t not in CLASSES]
+        if unknown:
+            raise ValueError(f"parameter 'topics': {', '.join(unknown)} not among {', '.join(CLASSES)}")
         self.complete_topics = [t for t in complete.split(",") if t]
         if not path:
             raise ValueError("parameter 'bag': no output directory given")
@@ -61,7 +65,8 @@ class Recorder(Node):
         self.last_step = {t: -1 for t in self.complete_topics}
         self.received = 0
         self.subs = []
-        for topic, cls in CLASSES.items():
+        for topic in topics:  # what this run publishes (simulate.run_topics): no channel that stays empty
+            cls = CLASSES[topic]
             self.writer.add_topic(topic, TOPICS[topic])
             qos = DIAGNOSTICS_QOS if topic == "/diagnostics" else STEP_QOS
             self.subs.append(self.create_subscription(cls, topic, self._callback(topic), qos, raw=True))
@@ -108,7 +113,7 @@ def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
         for key, value in run_end_data(end, node.steps_recorded(), planned).items():
             node.writer.set_custom_data(key, value)
         node.writer.finalize()
-        counts = {t: node.writer.count(t) for t in CLASSES}
+        counts = {t: node.writer.count(t) for t in node.writer.topics()}
         print(f"recorder: bag finalized: {counts}", flush=True)
 
 
