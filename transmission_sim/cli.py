@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -222,43 +223,44 @@ def build_parser() -> argparse.ArgumentParser:
     def scenario_args(p: argparse.ArgumentParser, out: bool) -> None:
         p.add_argument("scenario", help="scenario YAML (config/scenarios/...)")
         if out:
-            p.add_argument("--out", required=True, help="output bag directory (must not exist)")
-            p.add_argument("--duration", type=float, help="override run.duration_s (s)")
+            p.add_argument("--out", required=True, metavar="DIR", help="output bag directory (must not exist)")
+            p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s (s)")
         p.add_argument("--set", action="append", metavar="PATH=VALUE",
                        help="override a scenario or model value by dotted path, e.g. model.couplings.drag_od.coefficient_nms_rad=2e-3")
 
     p = sub.add_parser("run", help="run the ROS 2 nodes as separate processes, recorded to a bag")
     scenario_args(p, out=True)
-    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of this run (default: $ROS_DOMAIN_ID or per run)")
+    p.add_argument("--domain-id", type=int, metavar="N", help="ROS_DOMAIN_ID of this run (default: $ROS_DOMAIN_ID or per run)")
     p.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
                    help="DDS discovery range (default localhost; subnet only on purpose, for a HIL network)")
     p.add_argument("--realtime", action="store_true",
                    help="pace the integrator on the wall clock with held inputs (HIL surrogate) instead of lockstep")
     p.add_argument("--late-policy", choices=("catch_up", "drop"), default="catch_up",
                    help="realtime: a late step catches up (keep absolute deadlines) or drops the missed deadlines")
-    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY,
+    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
                    help=f"realtime: SCHED_FIFO priority of the integrator (default {DEFAULT_RT_PRIORITY}; 0 = normal "
                         "scheduling; the log says when the OS refuses)")
-    p.add_argument("--cpu", type=int, default=-1, help="realtime: pin the integrator to this CPU (-1 = no pinning)")
+    p.add_argument("--cpu", type=int, default=-1, metavar="N", help="realtime: pin the integrator to this CPU (-1 = no pinning)")
     p.add_argument("--force", action="store_true",
                    help="realtime: run even when the measured step cost exceeds 70 %% of the exchange step")
     p.add_argument("--foxglove", action="store_true",
                    help="also serve the topics to Foxglove (WebSocket on 127.0.0.1, see docs/live_inspection.md)")
-    p.add_argument("--foxglove-port", type=int, default=8765, help="port of the Foxglove WebSocket server (default 8765)")
+    p.add_argument("--foxglove-port", type=int, default=8765, metavar="PORT", help="port of the Foxglove WebSocket server (default 8765)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("simulate", help="same physics and bag format, no ROS")
     scenario_args(p, out=True)
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("indices", help="rattle indices per gear mesh from a bag")
     p.add_argument("bag", help="bag directory")
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--skip", type=float, default=None, help="transient skipped (s); default: the run's indices.skip_s")
+    p.add_argument("--json", action="store_true",
+                   help="one JSON document on stdout (indices per mesh, and the events / clunk windows asked for)")
+    p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped (s); default: the run's indices.skip_s")
     p.add_argument("--shift-events", action="store_true", help="also the shift events found (000 event kinds)")
     p.add_argument("--clunk", action="store_true", help="also peak-to-peak / RMS housing acceleration per event window")
     p.set_defaults(func=cmd_indices)
     p = sub.add_parser("modes", help="natural frequencies and mode shapes of the linearized model")
     p.add_argument("model", help="model or scenario YAML")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="frequencies (Hz) and mode shapes as one JSON document")
     p.set_defaults(func=cmd_modes)
     p = sub.add_parser("validate", help="check a scenario, its model and its FRF set")
     scenario_args(p, out=False)
@@ -275,13 +277,13 @@ def build_parser() -> argparse.ArgumentParser:
     add_tcu_import_arguments(p)
     p.set_defaults(func=cmd_tcu_import)
     p = sub.add_parser("bag", help="bag maintenance: 'recover DIR' rebuilds a bag left unfinished by a crash")
-    p.add_argument("action", choices=["recover"])
+    p.add_argument("action", choices=["recover"], help="recover: rebuild metadata.yaml and the summary from every complete message")
     p.add_argument("bag", help="bag directory without metadata.yaml (its writer died)")
     p.set_defaults(func=cmd_bag)
     p = sub.add_parser("report", help="PNG figures + summary page (Markdown, HTML) of a bag")
     p.add_argument("bag", help="bag directory")
-    p.add_argument("--out", required=True, help="report directory (must not exist)")
-    p.add_argument("--skip", type=float, default=None, help="transient skipped by the indices (s); default: the run's indices.skip_s")
+    p.add_argument("--out", required=True, metavar="DIR", help="report directory (must not exist)")
+    p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
     p.set_defaults(func=cmd_report)
     from transmission_sim.sweep.command import add_arguments as add_sweep_arguments
 
@@ -306,6 +308,21 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("transmission-sim: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of stdout went away (`indices --json | head`): stop quietly
+        return _stdout_closed()
+
+
+EXIT_BROKEN_PIPE = 128 + 13
+"""Exit code when stdout's reader closed the pipe: as a process killed by SIGPIPE, what a shell
+pipeline expects of ``cmd | head``."""
+
+
+def _stdout_closed() -> int:
+    """Point stdout at /dev/null, so that the interpreter's final flush of the lost pipe raises no
+    second BrokenPipeError (Python docs, "Note on SIGPIPE"), and return :data:`EXIT_BROKEN_PIPE`."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":

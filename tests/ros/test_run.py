@@ -78,12 +78,16 @@ def test_lockstep_run_equals_offline_run(runs):
         assert ta == tb
         for field in STATE_FIELDS:
             assert _equal(getattr(ma, field), getattr(mb, field)), (ma.step, field)
-    ba, bb = _decoded(ros, "/driveline/bearing_forces"), _decoded(offline, "/driveline/bearing_forces")
-    assert len(ba) == len(bb)  # n for a model with geometry (the DCT), else 0
-    assert all(np.array_equal(x.force_n, y.force_n) and x.step == y.step for (_, x), (_, y) in zip(ba, bb))
+    with BagReader(ros) as r, BagReader(offline) as o:
+        ros_topics, offline_topics = set(r.topics()), set(o.topics())
+    assert ros_topics == offline_topics | {"/diagnostics"}
     ha, hb = _decoded(ros, "/housing/acceleration"), _decoded(offline, "/housing/acceleration")
     assert all(np.array_equal(x.acceleration_m_s2, y.acceleration_m_s2) for (_, x), (_, y) in zip(ha, hb))
     assert len(ha) == len(hb) == n
+    if "/driveline/bearing_forces" in ros_topics:  # a model with geometry (the DCT); else no such topic
+        ba, bb = _decoded(ros, "/driveline/bearing_forces"), _decoded(offline, "/driveline/bearing_forces")
+        assert len(ba) == len(bb) == n
+        assert all(np.array_equal(x.force_n, y.force_n) and x.step == y.step for (_, x), (_, y) in zip(ba, bb))
 
 
 def test_dead_node_is_named_and_bag_is_finalized(tmp_path):

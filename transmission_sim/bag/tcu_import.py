@@ -489,7 +489,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("csv", help="CSV of recorded TCU variables (header row, one row per sample)")
     p.add_argument("--map", required=True, metavar="MAP.yaml",
                    help="column mapping, units and resampling (see config/tcu_maps/)")
-    p.add_argument("--out", required=True, help="output bag directory (must not exist)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output bag directory (must not exist)")
     p.add_argument("--step", type=float, default=None, metavar="S",
                    help="exchange step of the bag (s; default: the map's step_s, else 1e-3)")
     p.add_argument("--resample", choices=RESAMPLE_MODES, default=None,

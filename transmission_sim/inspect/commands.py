@@ -41,7 +41,7 @@ _LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--domain-id", type=int, default=None,
+    p.add_argument("--domain-id", type=int, default=None, metavar="N",
                    help="ROS_DOMAIN_ID to join (default: $ROS_DOMAIN_ID)")
     p.add_argument("--discovery-timeout", type=float, default=DISCOVERY_TIMEOUT_S, metavar="S",
                    help=f"wait this long for the topic to be discovered (default {DISCOVERY_TIMEOUT_S:g} s)")

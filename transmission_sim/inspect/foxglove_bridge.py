@@ -151,7 +151,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--eager", action="store_true",
                    help="subscribe every topic from the start (default: only while a client watches it)")
     p.add_argument("--reliable", action="store_true", help="subscribe RELIABLE instead of BEST_EFFORT")
-    p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID to join (default: $ROS_DOMAIN_ID)")
+    p.add_argument("--domain-id", type=int, default=None, metavar="N", help="ROS_DOMAIN_ID to join (default: $ROS_DOMAIN_ID)")
 
 
 def _select_topics(requested: list[str] | None) -> dict[str, str]:

@@ -50,12 +50,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     mode.add_argument("--grid", action="store_true", help="full factorial (default)")
     mode.add_argument("--samples", type=int, metavar="N", help="N Latin-hypercube points over the ranges")
     p.add_argument("--seed", type=int, help="Latin-hypercube seed (default: the scenario's run.seed)")
-    p.add_argument("--out", required=True, help="sweep directory (created, or resumed)")
-    p.add_argument("--workers", type=int, help="local worker processes (default: all cores; 0: in-process)")
+    p.add_argument("--out", required=True, metavar="DIR", help="sweep directory (created, or resumed)")
+    p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores; 0: in-process)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask scheduler instead")
-    p.add_argument("--duration", type=float, help="override run.duration_s of every point (s)")
+    p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s of every point (s)")
     p.add_argument("--retry-failed", action="store_true", help="rerun points whose stored result failed")
-    p.add_argument("--metrics", help="comma-separated: rattle (default), clunk (000 clunk indices per shift "
+    p.add_argument("--metrics", metavar="NAMES", help="comma-separated: rattle (default), clunk (000 clunk indices per shift "
                                      "window; needs housing.frf)")
 
 
