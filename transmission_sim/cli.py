@@ -104,7 +104,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if out.exists():
         raise FileExistsError(f"{out}: output already exists; choose a new --out")
     _compile_notice(scenario)
-    summary = simulate(scenario, out, overrides=_overrides(args))
+    from transmission_sim.progress import Progress
+
+    dt = scenario.run.exchange_step_s
+    with Progress("simulate", scenario.run.duration_s, enabled=False if args.quiet else None) as bar:
+        summary = simulate(scenario, out, overrides=_overrides(args), progress=lambda done, _: bar.update(done * dt))
     print(f"steps            {summary.steps}\nsim time         {summary.sim_time_s:.3f} s\n"
           f"wall time        {summary.wall_time_s:.3f} s\nreal-time factor {summary.real_time_factor:.3f}\n"
           f"bag              {summary.bag_path}")
@@ -128,11 +132,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         cost = check_realtime_budget(Path(args.scenario), overrides)  # too heavy for the step: exit 2
         print(f"transmission-sim: step cost {cost * 1e3:.3g} ms of CPU, {cost / scenario.run.exchange_step_s:.0%} "
               f"of the {scenario.run.exchange_step_s * 1e3:g} ms step (without DDS)", file=sys.stderr)
+    from transmission_sim.progress import Progress
+
     try:
-        summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
-                            domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,
-                            late_policy=args.late_policy, rt_priority=args.rt_priority, cpu=args.cpu,
-                            foxglove_port=args.foxglove_port if args.foxglove else None)
+        with Progress("run", scenario.run.duration_s, enabled=False if args.quiet else None) as bar:
+            summary = run_nodes(Path(args.scenario), scenario, overrides, Path(args.out),
+                                domain_id=args.domain_id, discovery=args.discovery, realtime=args.realtime,
+                                late_policy=args.late_policy, rt_priority=args.rt_priority, cpu=args.cpu,
+                                foxglove_port=args.foxglove_port if args.foxglove else None, progress=bar.update)
     except RunError as err:
         print(f"transmission-sim: run failed: {err}", file=sys.stderr)
         return err.code
@@ -195,7 +202,14 @@ def cmd_report(args: argparse.Namespace) -> int:
     from transmission_sim.report import make_report
 
     _note_incomplete(Path(args.bag))
-    result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip)
+    from transmission_sim.progress import Progress
+
+    with Progress("report", 0, enabled=False if args.quiet else None, unit="figures") as bar:
+        def drawn(done: int, planned: int) -> None:
+            bar.total_s = planned
+            bar.update(done)
+
+        result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip, progress=drawn)
     print(f"report           {result.out / 'summary.html'}\nfigures          {len(result.figures)} PNG")
     return 0
 
@@ -225,6 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
         if out:
             p.add_argument("--out", required=True, metavar="DIR", help="output bag directory (must not exist)")
             p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s (s)")
+            p.add_argument("--quiet", action="store_true",
+                           help="no progress line on stderr (it is shown only on a terminal, for work over 2 s)")
         p.add_argument("--set", action="append", metavar="PATH=VALUE",
                        help="override a scenario or model value by dotted path, e.g. model.couplings.drag_od.coefficient_nms_rad=2e-3")
 
@@ -283,6 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="PNG figures + summary page (Markdown, HTML) of a bag")
     p.add_argument("bag", help="bag directory")
     p.add_argument("--out", required=True, metavar="DIR", help="report directory (must not exist)")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr (shown only on a terminal)")
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
     p.set_defaults(func=cmd_report)
     from transmission_sim.sweep.command import add_arguments as add_sweep_arguments

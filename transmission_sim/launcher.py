@@ -30,6 +30,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import yaml
@@ -43,6 +44,8 @@ from transmission_sim.simulate import run_metadata, run_topics
 END_REASON_FILE = "run_end_reason"
 """Written by the launcher into the logs before it stops the nodes of a failed run; the recorder
 records its text as the run's end (nodes/recorder.py, parameter ``end_reason_file``)."""
+PROGRESS_FILE = "progress"
+"""The integrator's "<steps done> <steps planned>", in the logs (parameter ``progress``)."""
 NODE_ORDER = ("recorder", "housing_estimator", "engine_excitation", "tcu_replay", "tcu_controller",
               "driveline_integrator")
 INTEGRATOR = "driveline_integrator"
@@ -225,11 +228,19 @@ def _error_line(log: Path) -> str:
     return " ".join(found[-1].split()) if found else "no log"
 
 
+def _progress_steps(path: Path) -> int:
+    """Steps done as the integrator last wrote them into ``path`` (0 before the first write)."""
+    try:
+        return int(path.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
 def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path,
               domain_id: int | None = None, discovery: str = "localhost",
               kill_after_s: dict[str, float] | None = None, realtime: bool = False,
               late_policy: str = "catch_up", rt_priority: int = DEFAULT_RT_PRIORITY, cpu: int = -1,
-              foxglove_port: int | None = None) -> RunSummary:
+              foxglove_port: int | None = None, progress: Callable[[float], None] | None = None) -> RunSummary:
     """Run the node set on ``scenario`` into the bag ``out``; raise RunError when a node fails.
 
     ``realtime`` paces the integrator on the wall clock (``late_policy``, ``rt_priority``, ``cpu``:
@@ -237,7 +248,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     ``LOCKSTEP_HELPER_NICE``. ``foxglove_port`` starts the Foxglove bridge
     (inspect/foxglove_bridge.py, WebSocket on 127.0.0.1) once the stepping has started, so it is
     never taken for one of the lockstep peers; its exit is not a run failure, and it is stopped
-    first. ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
+    first. ``progress`` is called with the sim time done (s) as the integrator reports it, about
+    once a second (``progress.Progress.update``). ``kill_after_s`` (tests only) sends SIGKILL to the named node that many seconds after the
     stepping started (the integrator's first-step log line), to test a node dying mid-run.
     """
     out = Path(out).absolute()
@@ -255,7 +267,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                      "topics": ",".join(run_topics(scenario)),
                      "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
                      "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
-        "driveline_integrator": {"summary": str(summary_file), "mode": "realtime" if realtime else "lockstep",
+        "driveline_integrator": {"summary": str(summary_file), "progress": str(logs / PROGRESS_FILE),"mode": "realtime" if realtime else "lockstep",
                                  "late_policy": late_policy, "rt_priority": rt_priority, "cpu": cpu,
                                  "housing": with_housing},
     }
@@ -308,6 +320,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
                     bridge = subprocess.Popen(
                         [sys.executable, "-m", "transmission_sim.inspect.foxglove_bridge", "--port", str(foxglove_port)],
                         stdout=files["foxglove_bridge"], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL)
+            if progress is not None:
+                progress(_progress_steps(logs / PROGRESS_FILE) * scenario.run.exchange_step_s)
             for name, after in list(killed.items()):
                 if started_at is not None and now - started_at >= after and procs[name].poll() is None:
                     procs[name].kill()

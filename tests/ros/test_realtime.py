@@ -22,8 +22,11 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
     overrides = {"run.duration_s": 2.0, "run.exchange_step_s": 0.004}
     scenario = load_scenario(SCENARIO, overrides=overrides)
     n = 500
-    summary = run_nodes(SCENARIO, scenario, overrides, tmp_path / "bag", realtime=True)
+    reported = []
+    summary = run_nodes(SCENARIO, scenario, overrides, tmp_path / "bag", realtime=True, progress=reported.append)
     assert summary.steps == n
+    # the progress line's input: sim time done as the integrator reports it (about 1 Hz), never backwards
+    assert reported == sorted(reported) and 0.5 <= max(reported) <= 2.0
     assert summary.message_counts["/driveline/state"] == n
     assert 0.9 <= summary.real_time_factor <= n / (n - 1) + 1e-9
     rt = summary.realtime

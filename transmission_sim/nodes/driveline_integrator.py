@@ -38,7 +38,8 @@ time per exchange step over the last second and its headroom, 1 - CPU per step /
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
 publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
 is sent into the void. At the end it writes a JSON summary (``summary`` parameter) with the step
-count and the wall time of the stepping loop.
+count and the wall time of the stepping loop; about once a second it replaces the file named by the
+``progress`` parameter with "<steps done> <steps planned>" (the launcher's progress line).
 """
 
 from __future__ import annotations
@@ -98,6 +99,7 @@ class DrivelineIntegrator(Node):
         self.lookahead = max(1, int(self.declare_parameter("lookahead", 64).value))
         self.startup_timeout_s = float(self.declare_parameter("startup_timeout_s", 60.0).value)
         self.summary_path = str(self.declare_parameter("summary", "").value)
+        self.progress_path = str(self.declare_parameter("progress", "").value)  # "" = none
         self.mode = str(self.declare_parameter("mode", "lockstep").value)
         self.late_policy = str(self.declare_parameter("late_policy", "catch_up").value)
         self.rt_priority = int(self.declare_parameter("rt_priority", 0).value)
@@ -305,6 +307,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         if now >= next_diag:
             next_diag = now + 1.0
             wall = now - t_start
+            write_progress(node.progress_path, done, node.n_steps)
             node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", "lockstep", {
                 "steps": done, "sim_time_s": done * node.step_ns / convert.NS_PER_S,
                 "wall_time_s": round(wall, 3),
@@ -314,6 +317,20 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     sim_s = done * node.step_ns / convert.NS_PER_S
     return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
             "real_time_factor": sim_s / wall if wall > 0 else 0.0, "connect_wall_s": connect_s}
+
+
+def write_progress(path: str, done: int, planned: int) -> None:
+    """``"<steps done> <steps planned>"`` into ``path`` (parameter ``progress``, the launcher's
+    progress line), replaced whole so that a reader never sees half a line; about once a second."""
+    if not path:
+        return
+    tmp = f"{path}.tmp"
+    try:
+        with open(tmp, "w") as f:
+            f.write(f"{done} {planned}\n")
+        os.replace(tmp, path)
+    except OSError:
+        pass  # progress is a courtesy: a full disk must not stop the run
 
 
 def _request_realtime(node: DrivelineIntegrator) -> None:
@@ -436,6 +453,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             level = DiagnosticStatus.WARN if silent else DiagnosticStatus.OK
             message = ("silent: " + ", ".join(sorted(silent))) if silent else "realtime"
             node.diag_pub.publish(diagnostic_array(k * node.step_ns, "driveline_integrator", message, values, level))
+            write_progress(node.progress_path, ps.steps, node.n_steps)
     gc.enable()
     ps = pacer.summary()
     steps = ps.steps

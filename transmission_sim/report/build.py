@@ -88,13 +88,15 @@ def figure_plan(run: RunData) -> tuple[list[tuple[str, str, Callable[[], Figure]
     return plan, notes
 
 
-def make_report(bag_path: Path | str, out: Path | str, skip_s: float | None = None) -> ReportResult:
+def make_report(bag_path: Path | str, out: Path | str, skip_s: float | None = None,
+                progress: Callable[[int, int], None] | None = None) -> ReportResult:
     """Write the report of ``bag_path`` into the new directory ``out``.
 
     Args:
         bag_path: rosbag2 directory.
         out: Report directory; must not exist.
         skip_s: Transient skipped by the indices (s); ``None``: the run's ``indices.skip_s``.
+        progress: Called with (figures drawn, figures planned) after each figure.
 
     Raises:
         ReportError: ``out`` exists, or the bag cannot be read or analysed.
@@ -114,6 +116,8 @@ def make_report(bag_path: Path | str, out: Path | str, skip_s: float | None = No
             fig = draw()
             fig.savefig(tmp / file, dpi=F.DPI, format="png")
             written.append((file, caption))
+            if progress is not None:
+                progress(len(written), len(plan))
         (tmp / "summary.md").write_text(to_markdown(run, written, notes))
         (tmp / "summary.html").write_text(to_html(run, written, notes))
         (tmp / "indices.json").write_text(run.indices.to_json() + "\n")
