@@ -63,15 +63,17 @@ def live_run(tmp_path_factory):
 
 
 def test_topics(live_run):
-    # DDS discovery of a new participant is asynchronous (up to a few seconds here): ask again
-    # until the inspector has seen the integrator's publisher, within a bound.
-    for _ in range(5):
-        r = _cli("topics", "--json", "--duration", "1.0")
-        assert r.returncode == 0, r.stderr
-        rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
-        state = rows.get("/driveline/state", {})
-        if state.get("publishers") == 1 and state.get("subscribers", 0) >= 2:
-            break
+    # one call, no retry: it waits until the graph has settled, so every topic of the run is there
+    # with its publisher and both subscribers, and no warning that the list may be incomplete
+    from transmission_sim.model import load_scenario
+    from transmission_sim.simulate import run_topics
+
+    r = _cli("topics", "--json", "--duration", "1.0")
+    assert r.returncode == 0, r.stderr
+    assert "may be incomplete" not in r.stderr
+    rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
+    assert set(run_topics(load_scenario(SCENARIO))) <= set(rows)
+    state = rows["/driveline/state"]
     assert state["type"] == "transmission_sim_msgs/msg/DrivelineState"
     assert state["publishers"] == 1 and state["subscribers"] >= 2  # housing estimator, recorder
     assert state["rate_hz"] > 0
@@ -233,3 +235,28 @@ def test_foxglove_decoders_read_the_bridge_as_mcap_ros2_does(live_run, foxglove_
         decode = factory.decoder_for("cdr", Schema(id=c["id"], name=c["schemaName"], encoding="ros2msg",
                                                    data=c["schema"].encode()))
         assert_same(from_foxglove(d["value"]), plain(decode(frames[d["topic"]][1])), d["topic"])
+
+
+def test_topics_says_when_the_graph_is_still_changing(tmp_path):
+    """A node that keeps adding publishers: ``topics`` cannot see a settled graph within its
+    discovery timeout and says its list may be incomplete."""
+    script = (
+        "import time, rclpy\n"
+        "from std_msgs.msg import Header\n"
+        "rclpy.init()\n"
+        "node = rclpy.create_node('ts_growing_graph')\n"
+        "pubs = []\n"
+        "for i in range(80):\n"
+        "    pubs.append(node.create_publisher(Header, f'/growing/t{i}', 1))\n"
+        "    time.sleep(0.25)\n"
+    )
+    grower = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT)
+    try:
+        time.sleep(1.0)
+        r = _cli("topics", "--duration", "0", "--discovery-timeout", "3")
+    finally:
+        grower.kill()
+        grower.wait()
+    assert r.returncode == 0, r.stderr
+    assert "still changing after 3 s" in r.stderr and "may be incomplete" in r.stderr, r.stderr
+    assert "/growing/t" in r.stdout

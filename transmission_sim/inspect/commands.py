@@ -119,12 +119,15 @@ def _topic(name: str) -> str:
 def topics(args: argparse.Namespace) -> int:
     """List topics with type, publisher / subscriber counts and the rate measured over ``--duration``."""
     with GraphSession(args.domain_id) as g:
-        found = g.wait_for_topics(args.discovery_timeout)
+        found, stable = g.wait_for_topics(args.discovery_timeout)
         names = sorted(t for t in found if args.all or t not in HIDDEN_TOPICS)
         if not names:
             print(f"(no topics on ROS_DOMAIN_ID {g.domain} after {args.discovery_timeout:g} s of discovery)",
                   file=sys.stderr)
             return 0
+        if not stable:
+            print(f"transmission-sim topics: warning: the graph was still changing after {args.discovery_timeout:g} s"
+                  " of discovery: the list may be incomplete (--discovery-timeout S to wait longer)", file=sys.stderr)
         meters: dict[str, RateMeter] = {}
         subs = []
         if args.duration > 0:

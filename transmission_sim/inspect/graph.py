@@ -27,8 +27,14 @@ from transmission_sim.nodes.dds_profile import apply_localhost_profile
 
 __all__ = ["DISCOVERY_TIMEOUT_S", "HIDDEN_TOPICS", "GraphSession", "import_message", "inspector_qos"]
 
-DISCOVERY_TIMEOUT_S = 3.0
-"""How long a command waits for a topic to appear in the graph before giving up (s)."""
+DISCOVERY_TIMEOUT_S = 5.0
+"""How long a command waits for a topic to appear in the graph, or for the graph to settle,
+before giving up (s)."""
+
+GRAPH_SETTLE_S = 1.0
+"""The graph counts as completely discovered once it has not changed for this long (s): Fast
+DDS announces a new participant five times 0.1 s apart, then every 3 s, so a participant missed
+in the first burst shows up within about a second on a loaded machine."""
 
 HIDDEN_TOPICS = ("/parameter_events", "/rosout")
 """Topics every rclpy node creates; ``topics`` hides them unless ``--all``."""
@@ -163,22 +169,33 @@ class GraphSession:
         """``{topic: [types]}`` as currently discovered."""
         return {name: list(types) for name, types in self.node.get_topic_names_and_types()}
 
-    def wait_for_topics(self, timeout_s: float = DISCOVERY_TIMEOUT_S, settle_s: float = 0.5) -> dict[str, list[str]]:
+    def graph_signature(self) -> tuple[Any, ...]:
+        """What discovery has found so far: every node, topic with its types, and endpoint count.
+        Discovery is done when this stops changing."""
+        types = self.topic_types()
+        counts = tuple((t, self.node.count_publishers(t), self.node.count_subscribers(t)) for t in sorted(types))
+        nodes = tuple(sorted(self.node.get_node_names_and_namespaces()))
+        return tuple(sorted((t, tuple(v)) for t, v in types.items())), counts, nodes
+
+    def wait_for_topics(self, timeout_s: float = DISCOVERY_TIMEOUT_S,
+                        settle_s: float = GRAPH_SETTLE_S) -> tuple[dict[str, list[str]], bool]:
         """Discover for up to ``timeout_s``: return once a non-hidden topic has been seen and the
-        graph has not grown for ``settle_s``."""
-        deadline = time.monotonic() + timeout_s
-        seen: dict[str, list[str]] = {}
-        last_change = time.monotonic()
+        graph (nodes, topics, endpoint counts: :meth:`graph_signature`) has not changed for
+        ``settle_s``. Returns the topics and whether the graph was stable (False: the timeout ended
+        while it was still changing, or with no topic: the list may be incomplete)."""
+        start = time.monotonic()
+        deadline = start + timeout_s
+        seen = self.graph_signature()
+        last_change = start
         while time.monotonic() < deadline:
             self.spin_once(0.05)
-            now_types = self.topic_types()
-            if set(now_types) != set(seen):
-                seen = now_types
-                last_change = time.monotonic()
-            visible = [t for t in seen if t not in HIDDEN_TOPICS]
+            now = self.graph_signature()
+            if now != seen:
+                seen, last_change = now, time.monotonic()
+            visible = [t for t, _ in seen[0] if t not in HIDDEN_TOPICS]
             if visible and time.monotonic() - last_change >= settle_s:
-                break
-        return self.topic_types()
+                return self.topic_types(), True
+        return self.topic_types(), False
 
     def wait_for_topic(self, topic: str, timeout_s: float = DISCOVERY_TIMEOUT_S) -> str:
         """Wait until ``topic`` is in the graph; return its message type name.
