@@ -264,6 +264,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     with_housing = scenario.housing.frf is not None
     extra = {
         "recorder": {"bag": str(out), "final_step": n_steps - 1, "end_reason_file": str(logs / END_REASON_FILE),
+                     "final_clock_ns": n_steps * int(round(scenario.run.exchange_step_s * 1e9)),
                      "topics": ",".join(run_topics(scenario)),
                      "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
                      "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},

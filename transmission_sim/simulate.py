@@ -2,15 +2,17 @@
 
 Order inside exchange step k (identical to the lockstep ROS run)::
 
-    /clock = t_k
     excitation[k] = Scenario.engine_input(k, t_k)          (engine_excitation node)
     command[k]    = tcu_schedule(scenario)(k, t_k)          (tcu_replay node), or with
                     tcu.kind controller: controller.command(k, out[k - 1])   (tcu_controller node)
     out = Simulator.step(excitation[k], command[k])         (driveline_integrator node)
+    state[k], stamped t_(k+1): the values at the end of the step; then /clock = t_(k+1)
     bearings[k]   = step_bearing_forces(out)                   (driveline_integrator node, with a geometry)
     housing[k]    = HousingChannel.process(out.mesh_force_n, bearings[k])   (housing_estimator node)
 
-Every message is written with log time t_k into a rosbag2 MCAP bag through ``bag.BagWriter``, so
+Every message is written with its stamp as log time into a rosbag2 MCAP bag through
+``bag.BagWriter``: the time its values refer to (t_k for the inputs of step k and the batches
+that start at t_k, t_(k+1) for the state at the end of step k and /clock), so
 ``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
 against this one value by value. Ctrl-C finalizes the bag with the steps done so far.
 """
@@ -108,7 +110,7 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                 ex = scenario.engine_input(step=k, time_s=t_s)
                 cmd = command_at(k, t_s)
                 out_k = sim.step(ex, cmd)  # first: a step that fails leaves no message of it in the bag
-                writer.write_message("/clock", t_ns, builders.clock_msg(t_ns))
+                end_ns = t_ns + step_ns  # the state's values are those at the end of the step
                 writer.write_message("/engine/excitation", t_ns, builders.engine_excitation_msg(
                     k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad))
                 writer.write_message("/tcu/command", t_ns, builders.tcu_command_msg(
@@ -117,12 +119,13 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                     dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist()))))
                 if loop is not None:
                     loop.observe(out_k)
-                writer.write_message("/driveline/state", t_ns, builders.driveline_state_msg(
-                    k, t_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
+                writer.write_message("/driveline/state", end_ns, builders.driveline_state_msg(
+                    k, end_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
                     model.coupling_names, out_k.coupling_torque_nm, out_k.coupling_loss_power_w,
                     model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
                     out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
                     out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n))
+                writer.write_message("/clock", end_ns, builders.clock_msg(end_ns))  # the newest state's time
                 forces = None
                 if bmap is not None:
                     forces = step_bearing_forces(bmap, model.coupling_names, out_k)

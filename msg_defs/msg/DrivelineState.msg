@@ -1,6 +1,7 @@
-# Driveline state at the end of one exchange step plus the high-rate mesh samples taken inside it.
+# Driveline state at the end of one exchange step plus the high-rate mesh samples taken inside it:
+# batched sample i (i = 0 .. samples_per_step-1) is at stamp - (samples_per_step - i) * sample_period_s.
 # Batched arrays are row-major [sample][mesh]: element (i, j) is at index i * len(mesh_names) + j.
-std_msgs/Header header        # stamp = sim time at the start of step `step`
+std_msgs/Header header        # stamp = sim time at the END of step `step` (= time_s), the time of the scalar values below
 uint64 step                   # exchange step index k (-)
 float64 time_s                # sim time at the end of the step (s)
 string[] body_names           # bodies (inertias), model order

@@ -142,8 +142,9 @@ def test_clunk_table_from_a_bag(tmp_path: Path):
             stamp = round(k * DT * 1e9)
             bw.write_message("/tcu/command", stamp, builders.tcu_command_msg(k, stamp, clutches={"K1": k1[k],
                                                                                                "K2": k2[k]}))
-            bw.write_message("/driveline/state", stamp, builders.driveline_state_msg(
-                k, stamp, (k + 1) * DT, ["b"], [0.0], [0.0], ["c"], [0.0], [0.0], [], [], [], DT / SPS, 0,
+            end = round((k + 1) * DT * 1e9)  # a state is stamped at the end of its step
+            bw.write_message("/driveline/state", end, builders.driveline_state_msg(
+                k, end, (k + 1) * DT, ["b"], [0.0], [0.0], ["c"], [0.0], [0.0], [], [], [], DT / SPS, 0,
                 [], [], [], []))
             bw.write_message("/housing/acceleration", stamp, builders.housing_acceleration_msg(
                 k, stamp, 1.0 / FS, SPS, CH, s.acceleration_m_s2[k * SPS:(k + 1) * SPS], "synthetic_test"))

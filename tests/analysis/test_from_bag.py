@@ -40,15 +40,15 @@ def run_bag(tmp_path: Path) -> Path:
         bw.add_topic("/driveline/state")
         for k in range(N_STEPS):
             rows = slice(k * N_PER_STEP, (k + 1) * N_PER_STEP)
-            msg = builders.driveline_state_msg(
-                k, round(k * STEP_S * 1e9), (k + 1) * STEP_S,
+            msg = builders.driveline_state_msg(  # stamped at the end of the step, as the simulator does
+                k, round((k + 1) * STEP_S * 1e9), (k + 1) * STEP_S,
                 ["input", "counter", "od"], [0.0, 0.0, 0.0], [100.0, 60.0 + k, 80.0],
                 ["headset", "drag", "overdrive"], [10.0, 1.0, 0.0], [2.0, 0.5 + 0.01 * k, 0.0],
                 ["headset", "overdrive"], [X_B, X_B], list(R_B),
                 STEP_S / N_PER_STEP, N_PER_STEP,
                 delta[rows], vel[rows], acc[rows], force[rows],
             )
-            bw.write_message("/driveline/state", round(k * STEP_S * 1e9), msg)
+            bw.write_message("/driveline/state", round((k + 1) * STEP_S * 1e9), msg)
     return path
 
 
@@ -124,10 +124,10 @@ def test_json_nan_is_null(tmp_path: Path) -> None:
     with BagWriter(path) as bw:
         bw.add_topic("/driveline/state")
         msg = builders.driveline_state_msg(
-            0, 0, 1e-3, ["a"], [0.0], [1.0], [], [], [], ["m"], [X_B], [0.0],
+            0, 1_000_000, 1e-3, ["a"], [0.0], [1.0], [], [], [], ["m"], [X_B], [0.0],
             1e-3, 1, [0.0], [0.0], [0.0], [0.0],
         )
-        bw.write_message("/driveline/state", 0, msg)
+        bw.write_message("/driveline/state", 1_000_000, msg)
     data = json.loads(indices_from_bag(path).to_json())
     assert data["meshes"][0]["rel_acceleration_ptp_rad_s2"] is None  # r_b = 0
     assert data["meshes"][0]["power_loss_w"] is None  # no coupling named "m"
@@ -151,10 +151,10 @@ def _one_step_bag(path: Path, custom: dict[str, str]) -> Path:
         bw.add_topic("/driveline/state")
         for k in range(4):
             msg = builders.driveline_state_msg(
-                k, k * 1_000_000, (k + 1) * 1e-3, ["a"], [0.0], [1.0], [], [], [], ["m"], [X_B],
+                k, (k + 1) * 1_000_000, (k + 1) * 1e-3, ["a"], [0.0], [1.0], [], [], [], ["m"], [X_B],
                 [0.05], 1e-3, 1, [0.0], [0.0], [0.0], [0.0],
             )
-            bw.write_message("/driveline/state", k * 1_000_000, msg)
+            bw.write_message("/driveline/state", (k + 1) * 1_000_000, msg)
     return path
 
 

@@ -205,8 +205,9 @@ def test_shift_events_from_a_bag(tmp_path: Path):
             stamp = round(k * DT * 1e9)
             bw.write_message("/tcu/command", stamp, builders.tcu_command_msg(
                 k, stamp, clutches={"K2": cap[k]}, sleeves={"fork_24": x[k]}))
-            bw.write_message("/driveline/state", stamp, builders.driveline_state_msg(
-                k, stamp, (k + 1) * DT, ["gear2", "si"], [0.0, 0.0], [slip[k], 0.0],
+            end = round((k + 1) * DT * 1e9)  # a state is stamped at the end of its step
+            bw.write_message("/driveline/state", end, builders.driveline_state_msg(
+                k, end, (k + 1) * DT, ["gear2", "si"], [0.0, 0.0], [slip[k], 0.0],
                 ["sync_2"], [sync_torque[k]], [0.0], [], [], [], DT, 0, [], [], [], []))
     ev = shift_events_from_bag(bag, model=_Model())
     assert [(e.kind.value, round(e.time_s, 4)) for e in ev] == [

@@ -169,7 +169,7 @@ def test_foxglove_bridge(live_run):
     op, sub_id, log_time = struct.unpack_from("<BIQ", frame, 0)
     assert sub_id == 7
     msg = typestore().deserialize_cdr(frame[13:], "transmission_sim_msgs/msg/DrivelineState")
-    assert log_time == msg.step * 1_000_000  # log time = sim-time stamp of the step
+    assert log_time == (msg.step + 1) * 1_000_000  # log time = sim-time stamp: the end of the step
     assert list(msg.body_names)[0] == "flywheel"
 
 

@@ -20,7 +20,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
     out = tmp_path / "bag"
     n = 5000  # 20 s at 4 ms: room for a slow start-up of the external TCU
-    # The "external TCU": a replay node started by hand, answering /clock with the same schedule.
+    # The "external TCU": a replay node started by hand, answering the input requests with the same schedule.
     # It is up before the run starts, as a TCU on a HIL bench is. (Started once the run is already
     # stepping, it failed to discover the integrator within 60 s in about 1 of 3 runs on the 2-vCPU
     # VM: a late-joiner DDS discovery problem, docs/live_inspection.md.)

@@ -67,7 +67,8 @@ def test_every_step_recorded_once(runs):
     states = _decoded(ros, "/driveline/state")
     assert [m.step for _, m in states] == list(range(n))
     step_ns = states[1][0] - states[0][0]
-    assert all(t == m.step * step_ns for t, m in states)  # log time = sim time at step start
+    assert all(t == (m.step + 1) * step_ns for t, m in states)  # log time = stamp = sim time at the step's end
+    assert all(t == round(m.time_s * 1e9) for t, m in states)  # the time the values refer to
 
 
 def test_lockstep_run_equals_offline_run(runs):

@@ -8,14 +8,16 @@ Two rates:
   the relative displacement delta (m), velocity (m/s), acceleration (m/s^2) along the line of
   action and the mesh force F (N).
 
-Sample times: sample i of step k is the state at ``t_i = stamp + i * sample_period_s`` for
-i = 0 .. samples_per_step-1, where ``stamp`` (header) is the start of the step: the Simulator
-writes a sample at the start of every (substeps / samples)-th substep, so sample 0 is the
-start-of-step state (see ``model.simulator``).
+Sample times: sample i of step k is the state at ``t_i = t_k + i * sample_period_s`` for
+i = 0 .. samples_per_step-1, where ``t_k`` is the start of the step: the Simulator writes a
+sample at the start of every (substeps / samples)-th substep, so sample 0 is the start-of-step
+state (see ``model.simulator``). The header stamp is the END of the step, t_(k+1) = ``time_s``,
+the time of the step-rate values (DrivelineState.msg); ``t_k`` = stamp - stamp / (k + 1), exact
+in integer nanoseconds on the exchange grid (:func:`step_start_ns`).
 
 ``skip_s`` drops the start-up transient: only samples (and steps) with
-``t >= t_first + skip_s`` are kept, where ``t_first`` is the start stamp of the first
-``/driveline/state`` message (s). ``skip_s=None`` takes the value the run stored in the bag's
+``t >= t_first + skip_s`` are kept, where ``t_first`` is the start of the first step in the bag
+(s). ``skip_s=None`` takes the value the run stored in the bag's
 ``custom_data`` under :data:`SKIP_KEY` (the scenario's ``indices.skip_s``), else 0.
 """
 
@@ -23,7 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Final
+from typing import Any, Final
 
 import numpy as np
 import numpy.typing as npt
@@ -107,6 +109,19 @@ class DrivelineSeries:
         raise AnalysisError(f"{self.bag_path}: no mesh {name!r} (meshes: {names})")
 
 
+def step_start_ns(msg: Any) -> int:
+    """Start t_k (ns) of the step of a DrivelineState, whose stamp is its end t_(k+1) = (k+1) dt:
+    stamp - stamp // (k + 1)."""
+    end_ns = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
+    return end_ns - end_ns // (int(msg.step) + 1)
+
+
+def _seconds(time_ns: int) -> float:
+    """``sec + nanosec * 1e-9`` of a stamp, the form the time axes have always been built in."""
+    sec, nanosec = divmod(time_ns, 1_000_000_000)
+    return sec + nanosec * 1e-9
+
+
 def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> DrivelineSeries:
     """Read the ``/driveline/state`` series of a bag.
 
@@ -146,7 +161,7 @@ def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> Drivel
     n_mesh = len(mesh_names)
     x_b = np.asarray(first.mesh_half_backlash_m, dtype=np.float64)
     r_out = np.asarray(first.mesh_output_base_radius_m, dtype=np.float64)
-    t_first = first.header.stamp.sec + first.header.stamp.nanosec * 1e-9
+    t_first = _seconds(step_start_ns(first))
     t_skip = t_first + float(skip_s)
 
     step_t, angles, speeds, torques, losses = [], [], [], [], []
@@ -181,8 +196,7 @@ def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> Drivel
             losses.append(msg.coupling_loss_power_w)
         if n_s == 0 or n_mesh == 0:
             continue
-        stamp_s = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-        t = stamp_s + np.arange(n_s) * msg.sample_period_s
+        t = _seconds(step_start_ns(msg)) + np.arange(n_s) * msg.sample_period_s
         keep = t >= t_skip
         if not keep.any():
             continue

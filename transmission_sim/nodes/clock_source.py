@@ -1,16 +1,21 @@
-"""A clock-driven source node: on /clock for step k, publish the message of step k (lockstep) or
-of every step up to k + ``lead_steps`` not yet published (realtime).
+"""A request-driven source node: on an input request for step k (topic
+:data:`INPUT_REQUEST_TOPIC`, the start time t_k of the step), publish the message of step k
+(lockstep) or of every step up to k + ``lead_steps`` not yet published (realtime).
 
 Used by ``engine_excitation`` and ``tcu_replay``: both are pure functions of (step, time) from the
 scenario, wrapped in the same ports. Messages are held back until every node named in
 ``readers`` (parameter, default "driveline_integrator,recorder") is matched, and go out once per
-batch of /clock messages (the integrator announces /clock ahead, see driveline_integrator); the
-pause that gathers a batch is ``batch_pause_s``.
+batch of requests (the integrator requests up to ``lookahead`` steps ahead, see
+driveline_integrator); the pause that gathers a batch is ``batch_pause_s``.
 
-Realtime: the integrator publishes /clock = t_k when step k starts and does not wait for its
-inputs, so an answer to /clock k can only reach step k + 1 or later. The values are functions of
-(step, time), so the source publishes ahead instead: ``lead_steps`` (parameter, 0 in lockstep)
-steps beyond the newest /clock, and the integrator applies the message of step k at step k.
+The requests are not /clock: /clock is the sim time of the newest published state (what a node
+with ``use_sim_time`` may rely on), while a request may run ahead of it so that the sources
+answer in batches (issue 12).
+
+Realtime: the integrator requests step k when it starts and does not wait for its inputs, so an
+answer to request k can only reach step k + 1 or later. The values are functions of (step, time),
+so the source publishes ahead instead: ``lead_steps`` (parameter, 0 in lockstep) steps beyond the
+newest request, and the integrator applies the message of step k at step k.
 """
 
 from __future__ import annotations
@@ -27,8 +32,13 @@ from transmission_sim.nodes.qos import STEP_QOS
 from transmission_sim.nodes.runtime import HeldPublisher, StopFlag, load_node_scenario, readers_parameter, spin_batched
 
 
+INPUT_REQUEST_TOPIC = "/driveline/input_request"
+"""rosgraph_msgs/Clock: the start time t_k of a step whose inputs the integrator asks for."""
+
+
 class ClockDrivenSource(Node):
-    """Ports: input /clock; output ``topic`` (one message per step, stamp = /clock time)."""
+    """Ports: input :data:`INPUT_REQUEST_TOPIC`; output ``topic`` (one message per step, stamp =
+    the requested step's start time)."""
 
     def __init__(self, name: str, topic: str, msg_type: type, stop: StopFlag) -> None:
         super().__init__(name)
@@ -41,14 +51,14 @@ class ClockDrivenSource(Node):
         self.published = -1  # newest step published
         self.make: Callable[[int, int], Any] | None = None
         self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
-        self.sub = self.create_subscription(Clock, "/clock", self._on_clock, STEP_QOS)
-        self.get_logger().info(f"up: {topic} answers /clock (lead {self.lead_steps} steps)")
+        self.sub = self.create_subscription(Clock, INPUT_REQUEST_TOPIC, self._on_request, STEP_QOS)
+        self.get_logger().info(f"up: {topic} answers {INPUT_REQUEST_TOPIC} (lead {self.lead_steps} steps)")
 
-    def _on_clock(self, msg: Any) -> None:
+    def _on_request(self, msg: Any) -> None:
         t_ns = convert.stamp_ns(msg.clock)
         step, rem = divmod(t_ns, self.step_ns)
         if rem:
-            self.get_logger().error(f"/clock {t_ns} ns is not on the exchange grid of {self.step_ns} ns")
+            self.get_logger().error(f"{INPUT_REQUEST_TOPIC} {t_ns} ns is not on the exchange grid of {self.step_ns} ns")
             return
         assert self.make is not None
         self.received += 1
@@ -58,5 +68,5 @@ class ClockDrivenSource(Node):
 
 
 def source_loop(node: ClockDrivenSource, executor: Any, stop: StopFlag) -> None:
-    """Spin in batches until stopped; messages built in the /clock callback go out per batch."""
+    """Spin in batches until stopped; messages built in the request callback go out per batch."""
     spin_batched(executor, stop, lambda: node.received, pause_s=node.batch_pause_s, after=node.out.flush)

@@ -77,7 +77,9 @@ tcu_input = tcu_input_from_msg  # TcuCommand (rclpy or rosbags object) -> TcuInp
 
 
 def driveline_state_msg(cls: type, time_ns: int, cm: CompiledModel, out: StepOutput) -> Any:
-    """DrivelineState of step ``out.step``; ``time_ns`` = sim time at the start of the step."""
+    """DrivelineState of step ``out.step``; ``time_ns`` = sim time at the END of the step, the time
+    its scalar values refer to (the batched mesh samples are the ``samples_per_step`` sample
+    periods before it, DrivelineState.msg)."""
     msg = cls()
     msg.header = header(time_ns)
     msg.step = int(out.step)

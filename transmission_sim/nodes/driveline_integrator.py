@@ -4,7 +4,12 @@ Ports
     inputs   /engine/excitation (EngineExcitation, step k), /tcu/command (TcuCommand, step k),
              /housing/acceleration (flow control only, when ``housing`` is true: the estimator
              may lag at most ``housing_window`` steps behind)
-    outputs  /clock (sim time at the start of step k), /driveline/state (DrivelineState, step k),
+    outputs  /driveline/input_request (rosgraph_msgs/Clock: start time t_k of a step whose inputs
+             are wanted, up to ``lookahead`` steps ahead; nodes/clock_source.py),
+             /driveline/state (DrivelineState, step k, stamp t_(k+1): its values are those at the
+             end of the step), /clock (= the stamp of the newest published /driveline/state, sent
+             when the next step begins and after the last: a node with use_sim_time never sees a
+             time for which no state exists),
              /driveline/bearing_forces (BearingForces, step k, when the model has a ``geometry:``;
              bearing reactions of 000 eq. 2-3 at the mesh-sample rate), /diagnostics (about 1 Hz)
 
@@ -12,19 +17,20 @@ Order inside exchange step k (lockstep)::
 
     wait until excitation[k] and command[k] are held (and housing[k - housing_window] when
         ``housing``), at most ``run.lockstep_timeout_s``, else fail naming the silent topic(s)
-    keep /clock announced up to step k + lookahead (refilled in bursts of lookahead/2)
+    keep the inputs requested up to step k + lookahead (refilled in bursts of lookahead/2)
+    publish /clock = t_k (the stamp of state k - 1, the newest published; k >= 1)
     out = simulator.step(excitation[k], command[k])      # N substeps of RK4
-    publish /driveline/state for step k (stamp t_k)
+    publish /driveline/state for step k (stamp t_(k+1))          (after the last step: /clock = t_n)
 
-The inputs of step k are functions of (k, t_k) (scenario schedules, replayed bags), so announcing
-later steps on /clock before step k is integrated changes no number: it lets the sources answer
+The inputs of step k are functions of (k, t_k) (scenario schedules, replayed bags), so requesting
+later steps before step k is integrated changes no number: it lets the sources answer
 in bursts, which saves a process wake-up per message on a small machine. ``lookahead`` = 1 is
 the strict one-step-at-a-time exchange; a closed-loop TCU that answers /driveline/state k with
 its command for k+1 works with any lookahead, since step k+1 still waits for that command.
 
 Realtime mode (``mode`` = realtime, the HIL surrogate): step k starts at its absolute deadline
-t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``), /clock = t_k
-is published then. The schedule-driven sources publish ahead of /clock (``lead_steps``,
+t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``), its input
+request t_k is published then. The schedule-driven sources publish ahead of it (``lead_steps``,
 nodes/clock_source.py), so step k uses the message of step k of each, else the newest one before
 it (counted late for that topic); an external TCU's newest command is used whatever its step
 (late when older than step k-1). A topic with nothing for 1 s of wall time is reported silent on
@@ -36,7 +42,7 @@ time per exchange step over the last second and its headroom, 1 - CPU per step /
 (``proc_stat.CpuWindow``; the nodes are this process and ``peers``, "name:pid,..." from the launcher).
 
 Before step 0 the node waits until every expected peer is matched on its topics (engine and TCU
-publishers, their /clock subscriptions, the housing estimator and the recorder), so that no step
+publishers, their input-request subscriptions, the housing estimator and the recorder), so that no step
 is sent into the void. At the end it writes a JSON summary (``summary`` parameter) with the step
 count and the wall time of the stepping loop; about once a second it replaces the file named by the
 ``progress`` parameter with "<steps done> <steps planned>" (the launcher's progress line).
@@ -61,6 +67,7 @@ from rosgraph_msgs.msg import Clock
 from transmission_sim.bag import cdr
 from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
+from transmission_sim.nodes.clock_source import INPUT_REQUEST_TOPIC
 from transmission_sim.nodes.diagnostics import diagnostic_array
 from transmission_sim.nodes.proc_stat import CpuWindow
 from transmission_sim.nodes.pacing import POLICIES, RealtimePacer, take_input
@@ -135,6 +142,7 @@ class DrivelineIntegrator(Node):
         self.input_wait_s = 0.0  # wall time spent waiting for inputs (s)
 
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
+        self.request_pub = self.create_publisher(Clock, INPUT_REQUEST_TOPIC, STEP_QOS)
         self.state_pub = self.create_publisher(DrivelineState, "/driveline/state", STEP_QOS)
         self.bearing_pub = (None if self.bearing_map is None else  # no geometry: the topic does not exist
                             self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS))
@@ -163,19 +171,20 @@ class DrivelineIntegrator(Node):
         """Peers (by node name) not yet matched on each topic, in words, for the start-up wait.
 
         With an external TCU (``tcu.kind: external``) no tcu_replay is expected; in lockstep some
-        publisher on /tcu/command must exist (it answers /clock), in realtime none is needed:
+        publisher on /tcu/command must exist (it answers the input requests), in realtime none is needed:
         the scenario's command is held until the TCU speaks. With the closed-loop controller
         (``tcu.kind: controller``) tcu_controller publishes /tcu/command and reads /driveline/state
-        (no /clock): state 0 must not be sent before it is matched.
+        (no requests): state 0 must not be sent before it is matched.
         """
         closed_loop = self.scenario.tcu.kind == "controller"
         tcu_node = "tcu_controller" if closed_loop else "tcu_replay"
-        clock_readers = ("engine_excitation",) + (() if self.external_tcu or closed_loop else ("tcu_replay",)) + (
-            ("recorder",) if self.expect_recorder else ())
+        request_readers = ("engine_excitation",) + (() if self.external_tcu or closed_loop else ("tcu_replay",))
+        clock_readers = ("recorder",) if self.expect_recorder else ()
         state_readers = (("housing_estimator",) if "/driveline/state" in self.housing_reads else ()) + (
             ("recorder",) if self.expect_recorder else ()) + (("tcu_controller",) if closed_loop else ())
         checks = [
             ("/engine/excitation", ("engine_excitation",), "publisher", self.ex_sub.get_publisher_count()),
+            (INPUT_REQUEST_TOPIC, request_readers, "subscriber", self.request_pub.get_subscription_count()),
             ("/clock", clock_readers, "subscriber", self.clock_pub.get_subscription_count()),
             ("/driveline/state", state_readers, "subscriber", self.state_pub.get_subscription_count()),
         ]
@@ -189,7 +198,7 @@ class DrivelineIntegrator(Node):
                            self.housing_sub.get_publisher_count()))
         missing = []
         if self.external_tcu and self.mode == "lockstep" and self.cmd_sub.get_publisher_count() < 1:
-            missing.append("/tcu/command: no publisher (the external TCU must answer /clock in lockstep)")
+            missing.append(f"/tcu/command: no publisher (the external TCU must answer {INPUT_REQUEST_TOPIC} in lockstep)")
         for topic, names, kind, matched in checks:
             for name in missing_endpoints(self, topic, names, kind, matched):
                 missing.append(f"{topic}: {kind} {name} missing")
@@ -263,7 +272,17 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> 
         forces = step_bearing_forces(node.bearing_map, node.model.coupling_names, out)
         node.bearing_pub.publish(convert.bearing_forces_msg(
             BearingForces, k * node.step_ns, k, out.sample_period_s, node.bearing_map.bearing_names, forces))
-    node.state_pub.publish(convert.driveline_state_msg(DrivelineState, k * node.step_ns, node.model, out))
+    end_ns = (k + 1) * node.step_ns  # the state's values are those at the end of the step
+    node.state_pub.publish(convert.driveline_state_msg(DrivelineState, end_ns, node.model, out))
+
+
+def _publish_clock(node: DrivelineIntegrator, steps_done: int) -> None:
+    """/clock = the stamp of the newest published state, t_(steps_done). Published when the next step
+    begins (and once after the last), not right after the state: the state then has a step's time
+    to reach its readers before a /clock that dates it (a reader on sim time must not see a time
+    whose state has not arrived; DDS keeps no order between two topics)."""
+    if steps_done > 0:
+        node.clock_pub.publish(Clock(clock=convert.stamp(steps_done * node.step_ns)))
 
 
 def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
@@ -274,12 +293,12 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     (0.04-1.9 s on the development VM), reported as ``connect_wall_s``, not stepping time.
     """
     done = 0
-    announced = 0  # /clock has been published for every step < announced
+    announced = 0  # the inputs of every step < announced have been requested
 
     def announce(upto: int) -> None:
         nonlocal announced
         while announced < min(upto, node.n_steps):
-            node.clock_pub.publish(Clock(clock=convert.stamp(announced * node.step_ns)))
+            node.request_pub.publish(Clock(clock=convert.stamp(announced * node.step_ns)))
             announced += 1
 
     announce(node.lookahead)
@@ -299,6 +318,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             break
         if announced - (k + 1) < (node.lookahead + 1) // 2:
             announce(k + 1 + node.lookahead)
+        _publish_clock(node, k)  # state k - 1 is the newest published
         _integrate(node, k, node.excitation.pop(k), node.command.pop(k))
         done = k + 1
         now = time.monotonic()
@@ -314,6 +334,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
                 "real_time_factor": round(done * node.step_ns / convert.NS_PER_S / wall, 4),
                 **node.cpu_window.sample(done)}))
     wall = time.monotonic() - t_start
+    _publish_clock(node, done)
     sim_s = done * node.step_ns / convert.NS_PER_S
     return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
             "real_time_factor": sim_s / wall if wall > 0 else 0.0, "connect_wall_s": connect_s}
@@ -398,7 +419,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     late = {"/engine/excitation": 0, "/tcu/command": 0}
     silent: set[str] = set()
     # step 0 is a handshake: its inputs are awaited as in lockstep, then the wall clock takes over
-    node.clock_pub.publish(Clock(clock=convert.stamp(0)))
+    node.request_pub.publish(Clock(clock=convert.stamp(0)))
     if node.external_tcu:  # hold the scenario's command until the external TCU speaks
         node.command.setdefault(0, convert.tcu_command_msg(TcuCommand, 0, 0, node.scenario.tcu.command))
     node.wait_for(executor, 0)
@@ -426,7 +447,8 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         now = time.monotonic()
         pacer.begin_step(k, now)
         if k > 0:
-            node.clock_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+            node.request_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+            _publish_clock(node, k)  # state k - 1 is the newest published
         for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
             external = topic == "/tcu/command" and node.external_tcu
             msg = take_input(queue, k, any_step=external)
@@ -457,6 +479,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     gc.enable()
     ps = pacer.summary()
     steps = ps.steps
+    _publish_clock(node, steps)
     return {"steps": steps, "sim_time_s": steps * period_s, "wall_time_s": steps * period_s / ps.real_time_factor
             if ps.real_time_factor > 0 else 0.0, "real_time_factor": ps.real_time_factor,
             "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,

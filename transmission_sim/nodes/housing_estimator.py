@@ -2,8 +2,8 @@
 
 Ports: inputs /driveline/state (step k: ``mesh_force_n`` [sample][mesh]) when the FRF set reads
 gear meshes, /driveline/bearing_forces (step k: ``force_n`` [sample][bearing][xyz]) when it reads
-bearing components ``<bearing>_x|y|z``; output /housing/acceleration (step k, same stamp,
-[sample][channel]). Step k is processed once every input it needs has arrived (two topics are
+bearing components ``<bearing>_x|y|z``; output /housing/acceleration (step k, stamped t_k, the
+time of its first sample, as /driveline/bearing_forces; [sample][channel]). Step k is processed once every input it needs has arrived (two topics are
 joined on ``step``; each arrives in step order). The FRF set is the scenario's ``housing.frf``
 file; the shipped ones are synthetic (their name says so and travels in ``frf_set``). The
 convolution is streaming (``model.housing.HousingEstimator``): its history carries over from step
@@ -40,6 +40,7 @@ class HousingEstimatorNode(Node):
         if self.housing is None:
             raise ValueError("housing_estimator: the scenario has no housing.frf")
         self.sample_period_s = 1.0 / scenario.run.output_rate_hz
+        self.step_ns = int(round(scenario.run.exchange_step_s * convert.NS_PER_S))
         self.n_meshes = len(model.mesh_names)
         self.n_bearings = len(self.housing.bearing_map.bearing_names) if self.housing.bearing_map else 0
         # only the topics the FRF set reads: a bearing-force set never decodes the large DrivelineState
@@ -73,7 +74,8 @@ class HousingEstimatorNode(Node):
         if len(parts) < len(self.needs):
             return
         del self.parts[step]
-        stamp, first = parts[self.needs[0]]
+        _, first = parts[self.needs[0]]
+        stamp = step * self.step_ns  # a batch is stamped with its first sample: the start of the step
         n = first.shape[0]
         mesh = parts["/driveline/state"][1] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
         bearings = parts["/driveline/bearing_forces"][1] if "/driveline/bearing_forces" in parts else (

@@ -9,7 +9,8 @@ The bag is finalized (metadata.yaml written) when the last step has arrived on e
 ``complete_topics`` topic, or on SIGINT / SIGTERM, or when the node fails: what was recorded is
 kept, and ``custom_data`` says how the run ended and how many steps were recorded whole
 (``bag/run_end.py``). Parameters: ``bag`` (output directory, must not exist), ``final_step`` (index of the last
-exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated), ``custom_data``
+exchange step, -1 = record until stopped), ``complete_topics`` (comma-separated), ``final_clock_ns``
+(the last /clock, the end of the last step, that completes the bag too; -1 = none), ``custom_data``
 (JSON object of strings for metadata.yaml), ``end_reason_file`` (a file the launcher writes the cause
 of a failed run into before it stops the nodes: a stop by signal is then recorded as that failure).
 """
@@ -48,6 +49,8 @@ class Recorder(Node):
         super().__init__("recorder")
         path = str(self.declare_parameter("bag", "").value)
         self.final_step = int(self.declare_parameter("final_step", -1).value)
+        self.final_clock_ns = int(self.declare_parameter("final_clock_ns", -1).value)  # -1: not awaited
+        self.newest_clock_ns = -1
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
         custom = json.loads(str(self.declare_parameter("custom_data", "{}").value))
         self.end_reason_file = str(self.declare_parameter("end_reason_file", "").value)
@@ -73,6 +76,7 @@ class Recorder(Node):
 
     def _callback(self, topic: str) -> Any:
         track = topic in self.last_step
+        clock = topic == "/clock"
 
         def on_message(data: bytes) -> None:
             self.received += 1
@@ -83,12 +87,15 @@ class Recorder(Node):
                 self.get_logger().error(f"{topic}: a message that is not little-endian CDR was not recorded")
                 return
             self.writer.write(topic, stamp, data)
+            if clock:
+                self.newest_clock_ns = max(self.newest_clock_ns, stamp)
             if track:
                 self.last_step[topic] = max(self.last_step[topic], cdr.step(data) or 0)
         return on_message
 
     def complete(self) -> bool:
-        return self.final_step >= 0 and all(s >= self.final_step for s in self.last_step.values())
+        return (self.final_step >= 0 and all(s >= self.final_step for s in self.last_step.values())
+                and self.newest_clock_ns >= self.final_clock_ns)  # the last /clock follows the last state
 
     def steps_recorded(self) -> int:
         """Steps recorded on every ``complete_topics`` topic (the lowest last step + 1)."""
