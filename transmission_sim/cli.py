@@ -18,21 +18,10 @@ from transmission_sim import __version__
 EXIT_BAD_INPUT = 2
 
 
-def _parse_set(items: list[str]) -> dict[str, Any]:
-    """``--set PATH=VALUE`` pairs; VALUE is read as YAML (numbers, lists, strings)."""
-    import yaml
-
-    overrides: dict[str, Any] = {}
-    for item in items:
-        if "=" not in item:
-            raise ValueError(f"--set {item!r}: expected PATH=VALUE")
-        key, value = item.split("=", 1)
-        overrides[key.strip()] = yaml.safe_load(value)
-    return overrides
-
-
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
-    overrides = _parse_set(args.set or [])
+    from transmission_sim.model.overrides import parse_set_items
+
+    overrides = parse_set_items(args.set or [])
     if getattr(args, "duration", None) is not None:
         overrides["run.duration_s"] = float(args.duration)
     return overrides

@@ -178,11 +178,38 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     return env
 
 
-def node_command(name: str, scenario: Path, overrides: dict[str, Any], extra: dict[str, Any]) -> list[str]:
-    params = {"scenario": str(scenario), "overrides": _yaml_string(json.dumps(overrides))} | extra
+def node_parameters(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out: Path, logs: Path,
+                    realtime: bool = False, late_policy: str = "catch_up", rt_priority: int = DEFAULT_RT_PRIORITY,
+                    cpu: int = -1) -> dict[str, dict[str, Any]]:
+    """The ROS parameters of every node of :func:`node_set`, plain values: what ``run`` passes on
+    the command line and the launch file (launch/transmission_sim.launch.py) passes to launch_ros,
+    so that both start the same node set with the same parameters."""
+    n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
+    with_housing = scenario.housing.frf is not None
+    common = {"scenario": str(scenario_path), "overrides": json.dumps(overrides)}
+    extra: dict[str, dict[str, Any]] = {
+        "recorder": {"bag": str(out), "final_step": n_steps - 1, "end_reason_file": str(logs / END_REASON_FILE),
+                     "final_clock_ns": n_steps * int(round(scenario.run.exchange_step_s * 1e9)),
+                     "topics": ",".join(run_topics(scenario)),
+                     "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
+                     "custom_data": json.dumps(run_metadata(scenario, overrides))},
+        "driveline_integrator": {"summary": str(logs / "integrator_summary.json"), "progress": str(logs / PROGRESS_FILE),
+                                 "mode": "realtime" if realtime else "lockstep",
+                                 "late_policy": late_policy, "rt_priority": rt_priority, "cpu": cpu,
+                                 "housing": with_housing},
+    }
+    if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of the request (nodes/clock_source.py)
+        extra["engine_excitation"] = realtime_source_parameters()
+        extra["tcu_replay"] = realtime_source_parameters()
+    return {name: common | extra.get(name, {}) for name in node_set(scenario)}
+
+
+def node_command(name: str, params: dict[str, Any]) -> list[str]:
+    """``python -m transmission_sim.nodes.NAME --ros-args -p KEY:=VALUE ...``; strings quoted so
+    that YAML reads them back as exactly themselves."""
     cmd = [sys.executable, "-m", f"transmission_sim.nodes.{name}", "--ros-args"]
     for key, value in params.items():
-        cmd += ["-p", f"{key}:={value}"]
+        cmd += ["-p", f"{key}:={_yaml_string(value) if isinstance(value, str) else value}"]
     return cmd
 
 
@@ -261,19 +288,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     env = child_env(domain_id, discovery)
     n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
     summary_file = logs / "integrator_summary.json"
-    with_housing = scenario.housing.frf is not None
-    extra = {
-        "recorder": {"bag": str(out), "final_step": n_steps - 1, "end_reason_file": str(logs / END_REASON_FILE),
-                     "final_clock_ns": n_steps * int(round(scenario.run.exchange_step_s * 1e9)),
-                     "topics": ",".join(run_topics(scenario)),
-                     "complete_topics": "/driveline/state" + (",/housing/acceleration" if with_housing else ""),
-                     "custom_data": _yaml_string(json.dumps(run_metadata(scenario, overrides)))},
-        "driveline_integrator": {"summary": str(summary_file), "progress": str(logs / PROGRESS_FILE),"mode": "realtime" if realtime else "lockstep",
-                                 "late_policy": late_policy, "rt_priority": rt_priority, "cpu": cpu,
-                                 "housing": with_housing},
-    }
-    if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of /clock (nodes/clock_source.py)
-        extra["engine_excitation"] = extra["tcu_replay"] = realtime_source_parameters()
+    params = node_parameters(scenario_path.absolute(), scenario, overrides, out, logs, realtime, late_policy,
+                             rt_priority, cpu)
     procs: dict[str, subprocess.Popen[bytes]] = {}
     files = {}
     interrupted = {"signal": ""}
@@ -291,9 +307,9 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         for name in node_set(scenario):
             files[name] = open(logs / f"{name}.log", "wb")
             if name == INTEGRATOR:  # started last: it reports every node's CPU headroom on /diagnostics
-                extra[name]["peers"] = ",".join(f"{n}:{p.pid}" for n, p in procs.items())
+                params[name]["peers"] = ",".join(f"{n}:{p.pid}" for n, p in procs.items())
             procs[name] = subprocess.Popen(
-                node_command(name, scenario_path.absolute(), overrides, extra.get(name, {})),
+                node_command(name, params[name]),
                 stdout=files[name], stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL,
                 preexec_fn=_die_with_launcher(os.getpid()))
             if not realtime and name != INTEGRATOR:

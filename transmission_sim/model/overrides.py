@@ -21,9 +21,30 @@ from typing import Any
 from .errors import ModelError
 from .yamlio import parse_scalar
 
-__all__ = ["apply_overrides", "split_path"]
+__all__ = ["apply_overrides", "parse_set_items", "split_path"]
 
 _SEGMENT = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+
+
+def parse_set_items(items: list[str], source: str = "--set") -> dict[str, Any]:
+    """``PATH=VALUE`` items (the CLI's ``--set``, the nodes' ``set`` parameter) -> overrides; VALUE
+    is read as YAML (numbers, lists, strings).
+
+    Raises:
+        ModelError: An item without ``=`` or with an empty path, naming ``source`` and the item.
+    """
+    import yaml
+
+    overrides: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = str(item).partition("=")
+        if not sep or not key.strip():
+            raise ModelError(source, repr(item), "expected PATH=VALUE, e.g. run.duration_s=5")
+        try:
+            overrides[key.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError as err:
+            raise ModelError(source, key.strip(), f"value {value!r} is not YAML: {' '.join(str(err).split())}") from err
+    return overrides
 
 
 def split_path(path: str) -> list[str | int]:

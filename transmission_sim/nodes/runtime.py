@@ -28,6 +28,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from transmission_sim.model import ModelError, load_scenario
+from transmission_sim.model.overrides import parse_set_items
 from transmission_sim.nodes.dds_profile import apply_localhost_profile
 
 EXIT_OK = 0
@@ -60,27 +61,103 @@ class StopFlag:
         return self._event.is_set()
 
 
-def _string_parameter(node: Node, name: str, default: str) -> str:
-    """Declare the string parameter ``name``; a value of another type is a ModelError naming it."""
-    try:
-        return str(node.declare_parameter(name, default).value)
-    except InvalidParameterTypeException as err:
-        raise ModelError("ros parameters", name, f"must be a string: {err}") from err
+SCENARIO_PARAMETERS = ("scenario", "overrides", "set", "duration_s", "exchange_step_s")
+"""The parameters that choose a node's scenario, read once at start-up (:func:`load_node_scenario`):
+
+- ``scenario`` (string): the scenario YAML;
+- ``set`` (string array): overrides ``PATH=VALUE`` as the CLI's ``--set``, VALUE read as YAML,
+  e.g. ``-p "set:=['model.couplings.drag_od.coefficient_nms_rad=2e-3']"``;
+- ``duration_s``, ``exchange_step_s`` (double, s; 0 = the scenario's): ``run.duration_s`` and
+  ``run.exchange_step_s``;
+- ``overrides`` (string): the same as a JSON object, any value type (what ``transmission-sim run``
+  passes). Applied in this order: ``overrides``, ``set``, then the two typed ones.
+"""
+
+
+def _check_scenario_parameter(param: Any) -> str:
+    """Why the value of scenario parameter ``param`` is refused ('' = accepted)."""
+    from rclpy.parameter import Parameter
+
+    kind, value = param.type_, param.value
+    if param.name in ("duration_s", "exchange_step_s"):
+        if kind not in (Parameter.Type.DOUBLE, Parameter.Type.INTEGER):
+            return f"{param.name} must be a number of seconds, got {kind.name.lower()} {value!r}"
+        if not float(value) >= 0.0 or float(value) == float("inf"):
+            return f"{param.name} must be >= 0 s (0: the scenario's), got {value!r}"
+    elif param.name == "set":
+        if kind not in (Parameter.Type.STRING_ARRAY, Parameter.Type.NOT_SET) and not (
+                kind == Parameter.Type.BYTE_ARRAY and not value):
+            return f"set must be a list of 'PATH=VALUE' strings, got {kind.name.lower()} {value!r}"
+        for item in value or ():
+            path, sep, _ = str(item).partition("=")
+            if not sep or not path.strip():
+                return f"set item {item!r}: expected PATH=VALUE, e.g. run.duration_s=5"
+    elif kind != Parameter.Type.STRING:
+        return f"{param.name} must be a string, got {kind.name.lower()} {value!r}"
+    return ""
 
 
 def load_node_scenario(node: Node) -> Any:
-    """Declare and read the ``scenario`` and ``overrides`` parameters; return the Scenario."""
-    path = _string_parameter(node, "scenario", "")
-    overrides_text = _string_parameter(node, "overrides", "{}")
+    """Declare and read the :data:`SCENARIO_PARAMETERS`; return the Scenario.
+
+    Each value is checked by a parameter callback, which returns the reason of a refusal (what
+    ``ros2 param set`` prints); the same callback refuses any later change, since the scenario is
+    read once, at start-up.
+
+    Raises:
+        ModelError: A refused parameter (naming it and why), or the scenario it selects is invalid.
+    """
+    from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+    from rclpy.exceptions import InvalidParameterValueException
+
+    started = [False]
+
+    def check(params: list[Any]) -> SetParametersResult:
+        for param in params:
+            if param.name not in SCENARIO_PARAMETERS:
+                continue
+            if started[0]:
+                return SetParametersResult(successful=False, reason=(
+                    f"{param.name} is read once at start-up: restart the node to change it"))
+            reason = _check_scenario_parameter(param)
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(check)
+    from rclpy.parameter import Parameter
+
+    defaults = {"scenario": "", "overrides": "{}", "set": Parameter.Type.STRING_ARRAY,
+                "duration_s": 0.0, "exchange_step_s": 0.0}
+    seconds = ParameterDescriptor(dynamic_typing=True)  # duration_s:=5 (an integer) is fine too
+    values = {}
+    for name, default in defaults.items():
+        try:
+            descriptor = seconds if name in ("duration_s", "exchange_step_s") else ParameterDescriptor()
+            values[name] = node.declare_parameter(name, default, descriptor).value
+        except InvalidParameterValueException as err:
+            raise ModelError("ros parameters", name, " ".join(str(err).split())) from err
+        except InvalidParameterTypeException as err:
+            raise ModelError("ros parameters", name, f"wrong type: {err}") from err
+    started[0] = True
+    path = str(values["scenario"])
     if not path:
         raise ModelError("ros parameters", "scenario", "no scenario file given (-p scenario:=FILE.yaml)")
     try:
-        overrides = json.loads(overrides_text)
+        overrides = json.loads(str(values["overrides"]))
     except json.JSONDecodeError as err:
         raise ModelError(path, "overrides (ros parameter)", f"not a JSON object: {err}") from err
     if not isinstance(overrides, dict):
         raise ModelError(path, "overrides (ros parameter)", f"not a JSON object, got {type(overrides).__name__}")
-    return load_scenario(path, overrides=overrides)
+    overrides.update(parse_set_items(list(values["set"] or []), source="ros parameter set"))
+    for name, key in (("duration_s", "run.duration_s"), ("exchange_step_s", "run.exchange_step_s")):
+        if float(values[name]) > 0.0:
+            overrides[key] = float(values[name])
+    scenario = load_scenario(path, overrides=overrides)
+    node.get_logger().info(f"scenario {scenario.name}: {scenario.run.n_steps} steps of "
+                           f"{scenario.run.exchange_step_s:g} s (substep {scenario.run.substep_s:g} s), overrides "
+                           f"{json.dumps(overrides, sort_keys=True)}")
+    return scenario
 
 
 def missing_endpoints(node: Node, topic: str, names: tuple[str, ...], kind: str, matched: int) -> list[str]:
