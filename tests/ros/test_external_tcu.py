@@ -68,3 +68,60 @@ def test_killed_external_tcu_is_reported_silent_and_the_run_goes_on(tmp_path):
     silent = [t for t, message, level in diags if "silent: /tcu/command" in message]
     assert silent, diags
     assert all(level == b"\x01" or level == 1 for t, message, level in diags if "silent" in message)  # WARN
+
+
+EXTERNAL_DCT_TCU = ("{kind: external, command: {throttle: 0.2, clutches: {K1: 85.0, K2: 0.0}, "
+                    "sleeves: {fork_13: -8.2e-3, fork_24: 0.0}}}")
+"""The DCT's TCU replaced as a whole: an external one; until it speaks, 1st gear with K1 closed."""
+
+
+def test_a_recorded_tcu_bag_played_by_an_external_player_drives_a_realtime_run(tmp_path):
+    """As ``ros2 bag play`` would: the DCT upshift's recorded /tcu/command (a ``simulate`` bag) is
+    played on the wall clock by a player that answers nothing (tcu_replay with ``pace:=wall``,
+    started before the run, as a HIL bench's TCU is), into a realtime run with ``tcu.kind:
+    external``. The run ends in 4th gear as the recording does (engine / differential speed ratio),
+    where the command it holds until the TCU speaks would have kept it in 1st; and the commands it
+    recorded are the played ones."""
+    from transmission_sim.model import load_scenario
+    from transmission_sim.simulate import simulate
+
+    dct = SCENARIO.with_name("dct_upshift_1_to_4.yaml")
+    step = {"run.exchange_step_s": 0.005}
+    simulate(load_scenario(dct, overrides=step), tmp_path / "recorded", overrides=step)  # 6.48 s, 1296 commands
+    player_log = tmp_path / "player.log"
+    with open(player_log, "wb") as sink:
+        player = subprocess.Popen(
+            [sys.executable, "-m", "transmission_sim.nodes.tcu_replay", "--ros-args", "-p", f"scenario:={dct}",
+             "-p", "exchange_step_s:=0.005", "-p", f"set:=['tcu={{kind: bag, path: {tmp_path / 'recorded'}}}']",
+             "-p", "pace:=wall"], stdout=sink, stderr=subprocess.STDOUT, env=dict(os.environ))  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and b"up:" not in player_log.read_bytes():
+            time.sleep(0.1)
+        assert b"played on the wall clock" in player_log.read_bytes(), player_log.read_text()
+        run = subprocess.run([sys.executable, "-m", "transmission_sim.cli", "run", str(dct), "--out",
+                              str(tmp_path / "run"), "--realtime", "--force", "--quiet", "--duration", "7.5",
+                              "--set", "run.exchange_step_s=0.005", "--set", f"tcu={EXTERNAL_DCT_TCU}"],
+                             capture_output=True, text=True, timeout=300)  # fmt: skip
+        assert run.returncode == 0, run.stderr
+        player.wait(timeout=60)  # it ends by itself once every step is played
+    finally:
+        if player.poll() is None:
+            player.kill()
+            player.wait()
+    assert b"played 1296 of 1296 steps" in player_log.read_bytes(), player_log.read_text()
+
+    def last_ratio(bag):
+        with BagReader(bag) as r:
+            *_, (_, _, last) = r.messages(["/driveline/state"])
+        names = list(last.body_names)
+        return last.speed_rad_s[names.index("engine")] / last.speed_rad_s[names.index("diff")]
+
+    with BagReader(tmp_path / "recorded") as r:
+        played = {m.step: list(m.clutch_capacity_nm) for _, _, m in r.messages(["/tcu/command"])}
+        first = next(iter(played.values()))
+    with BagReader(tmp_path / "run") as r:
+        got = {m.step: list(m.clutch_capacity_nm) for _, _, m in r.messages(["/tcu/command"])}
+    assert len(got) >= 0.95 * len(played) and all(got[k] == played[k] for k in got)  # the player's commands
+    assert last_ratio(tmp_path / "run") == pytest.approx(last_ratio(tmp_path / "recorded"), rel=0.03)  # 4th gear
+    assert first == [85.0, 0.0]  # held alone, this command (K1 closed, 1st) would not have shifted at all
