@@ -23,7 +23,7 @@ ROSDEP_KEY = {  # import name -> rosdep key
     "mcap": "mcap-ros2-support", "mcap_ros2": "mcap-ros2-support",
     "distributed": "python3-dask-distributed-pip", "dask": "python3-dask-distributed-pip",
     "foxglove": "python3-foxglove-sdk-pip", "backports": "python3-backports-zstd-pip",
-    "rclpy": "rclpy", "builtin_interfaces": "builtin_interfaces", "std_msgs": "std_msgs",
+    "rclpy": "rclpy", "rcl_interfaces": "rcl_interfaces", "builtin_interfaces": "builtin_interfaces", "std_msgs": "std_msgs",
     "rosgraph_msgs": "rosgraph_msgs", "diagnostic_msgs": "diagnostic_msgs",
     "transmission_sim_msgs": "transmission_sim_msgs",
 }  # fmt: skip
@@ -32,7 +32,7 @@ NOT_INSTALLED_HERE = {"compression"}  # Python >= 3.14's standard library (bag/r
 CUSTOM_KEYS_FILE = ROOT / "tools" / "rosdep.yaml"
 OFFICIAL_KEYS = {  # present in ros/rosdistro rosdep/python.yaml or as Jazzy packages (checked 2026-12)
     "python3-numpy", "python3-scipy", "python3-yaml", "python3-matplotlib", "python3-numba",
-    "python3-rosbags-pip", "mcap-ros2-support", "python3-websockets", "python3-pytest", "rclpy",
+    "python3-rosbags-pip", "mcap-ros2-support", "python3-websockets", "python3-pytest", "rclpy", "rcl_interfaces",
     "builtin_interfaces", "std_msgs", "rosgraph_msgs", "diagnostic_msgs", "launch_ros",
 }  # fmt: skip
 
