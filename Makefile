@@ -20,9 +20,9 @@ $(DEPS_STAMP): requirements.txt tools/repair_ros_wheels.py
 	touch $(VENV)/COLCON_IGNORE
 	touch $@
 
-$(BUILD_STAMP): $(DEPS_STAMP) package.xml setup.py setup.cfg $(shell find msg_defs config launch -type f 2>/dev/null)
+$(BUILD_STAMP): $(DEPS_STAMP) package.xml CMakeLists.txt $(shell find msg_defs config launch -type f 2>/dev/null)
 	$(ENV) colcon --log-base log build --base-paths . msg_defs --symlink-install \
-	    --event-handlers console_direct- --cmake-args -DBUILD_TESTING=OFF \
+	    --event-handlers console_direct- --cmake-args -DBUILD_TESTING=OFF -DTRANSMISSION_SIM_MSGS=OFF \
 	    -DPython3_EXECUTABLE=$(abspath $(VENV))/bin/python
 	touch $@
 

@@ -6,6 +6,9 @@
   <description>Transmission torsional dynamics simulator for NVH (gear rattle, clunk, shift vibration) as ROS 2 nodes, recorded to MCAP.</description>
   <maintainer email="maintainers@transmission-sim.invalid">transmission_sim maintainers</maintainer>
   <license>Apache-2.0</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>ament_cmake_python</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
   <!-- ROS packages -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
@@ -15,6 +18,7 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>transmission_sim_msgs</exec_depend>
   <exec_depend>launch_ros</exec_depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
   <!-- Python packages, rosdistro rosdep keys (exact versions: requirements.txt) -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
@@ -30,6 +34,6 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-websockets</test_depend>
   <export>
-    <build_type>ament_python</build_type>
+    <build_type>ament_cmake</build_type>
   </export>
 </package>

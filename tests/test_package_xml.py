@@ -27,13 +27,14 @@ ROSDEP_KEY = {  # import name -> rosdep key
     "rosgraph_msgs": "rosgraph_msgs", "diagnostic_msgs": "diagnostic_msgs",
     "transmission_sim_msgs": "transmission_sim_msgs",
 }  # fmt: skip
-RUNTIME_ONLY = {"launch_ros"}  # used by launch/*.py, not imported by the package
+RUNTIME_ONLY = {"launch_ros", "rosidl_default_runtime"}  # launch/*.py; the interface libraries this package installs
 NOT_INSTALLED_HERE = {"compression"}  # Python >= 3.14's standard library (bag/reader.py falls back to it)
 CUSTOM_KEYS_FILE = ROOT / "tools" / "rosdep.yaml"
 OFFICIAL_KEYS = {  # present in ros/rosdistro rosdep/python.yaml or as Jazzy packages (checked 2026-12)
     "python3-numpy", "python3-scipy", "python3-yaml", "python3-matplotlib", "python3-numba",
     "python3-rosbags-pip", "mcap-ros2-support", "python3-websockets", "python3-pytest", "rclpy", "rcl_interfaces",
-    "builtin_interfaces", "std_msgs", "rosgraph_msgs", "diagnostic_msgs", "launch_ros",
+    "builtin_interfaces", "std_msgs", "rosgraph_msgs", "diagnostic_msgs", "launch_ros", "rosidl_default_runtime",
+    "ament_cmake", "ament_cmake_python", "rosidl_default_generators",
 }  # fmt: skip
 
 
@@ -69,7 +70,7 @@ def test_every_key_is_official_or_defined_in_tools_rosdep_yaml():
     custom = yaml.safe_load(CUSTOM_KEYS_FILE.read_text())
     for key, rule in custom.items():  # each custom key installs a pip package on Debian and Ubuntu
         assert {"debian", "ubuntu"} <= set(rule) and all(rule[os]["pip"]["packages"] for os in ("debian", "ubuntu"))
-    keys = declared("exec_depend") | declared("test_depend")
+    keys = declared("exec_depend") | declared("test_depend") | declared("buildtool_depend")
     unknown = keys - OFFICIAL_KEYS - set(custom) - {"transmission_sim_msgs"}  # msg_defs/, this repository
     assert not unknown, f"rosdep keys neither in rosdistro nor in {CUSTOM_KEYS_FILE.name}: {sorted(unknown)}"
     assert not (set(custom) & OFFICIAL_KEYS)
