@@ -5,7 +5,7 @@
 # prefix), the Python package is installed with ament_cmake_python, and the executables that
 # setup.py declares as console scripts are written here (`ros2 run transmission_sim NAME`).
 # setup.py stays for pip installs of the Python package alone.
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.19)  # file(CHMOD)
 project(transmission_sim)
 
 find_package(ament_cmake REQUIRED)
@@ -25,11 +25,15 @@ set(_entry_points driveline_integrator engine_excitation housing_estimator recor
 foreach(_node ${_entry_points})
   file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_node}"
     "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.nodes.${_node} import main\nsys.exit(main())\n")
-  install(PROGRAMS "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_node}" DESTINATION lib/${PROJECT_NAME})
 endforeach()
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/scripts/transmission-sim"
   "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.cli import main\nsys.exit(main())\n")
-install(PROGRAMS "${CMAKE_CURRENT_BINARY_DIR}/scripts/transmission-sim" DESTINATION lib/${PROJECT_NAME})
+foreach(_script ${_entry_points} transmission-sim)
+  # executable where they are written: a --symlink-install links to them rather than copying
+  file(CHMOD "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_script}" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+       GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  install(PROGRAMS "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_script}" DESTINATION lib/${PROJECT_NAME})
+endforeach()
 install(DIRECTORY config launch DESTINATION share/${PROJECT_NAME})
 
 ament_package()

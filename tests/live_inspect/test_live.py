@@ -74,6 +74,15 @@ def test_topics(live_run):
     rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
     assert set(run_topics(load_scenario(SCENARIO))) <= set(rows)
     state = rows["/driveline/state"]
+    # every endpoint of a known participant can take longer to be matched on a loaded machine
+    # (CI: the recorder's subscription 1 s after its participant): ask again for the counts, bounded
+    for _ in range(5):
+        if state.get("publishers") == 1 and state.get("subscribers", 0) >= 2:
+            break
+        r = _cli("topics", "--json", "--duration", "1.0")
+        assert r.returncode == 0, r.stderr
+        rows = {row["topic"]: row for row in map(json.loads, r.stdout.splitlines())}
+        state = rows.get("/driveline/state", {})
     assert state["type"] == "transmission_sim_msgs/msg/DrivelineState"
     assert state["publishers"] == 1 and state["subscribers"] >= 2  # housing estimator, recorder
     assert state["rate_hz"] > 0

@@ -45,7 +45,7 @@ def test_a_plain_colcon_build_of_a_workspace_builds_both_packages(tmp_path):
     prefix = ws / "install" / "transmission_sim"
     index = prefix / "share" / "ament_index" / "resource_index" / "packages"
     assert {p.name for p in index.iterdir()} >= {"transmission_sim", "transmission_sim_msgs"}
-    executables = {p.name for p in (prefix / "lib" / "transmission_sim").iterdir()}
+    executables = {p.name for p in (prefix / "lib" / "transmission_sim").iterdir() if os.access(p, os.X_OK)}
     assert executables == {"transmission-sim", "driveline_integrator", "engine_excitation", "housing_estimator",
                            "recorder", "tcu_controller", "tcu_replay"}
     check = (
