@@ -49,6 +49,8 @@ OBSERVER = textwrap.dedent('''
 
     def check(where):
         drain()
+        if seen["states"] == 0:
+            return
         now = node.get_clock().now().nanoseconds
         seen["checks"] += 1
         seen["max_now_ns"] = max(seen["max_now_ns"], now)
@@ -66,6 +68,8 @@ OBSERVER = textwrap.dedent('''
         seen["clocks"] += 1
         value = msg.clock.sec * 10**9 + msg.clock.nanosec
         seen["max_clock_ns"] = max(seen["max_clock_ns"], value)
+        if seen["states"] == 0:  # joined between a state and its /clock: that state is not ours to have
+            return
         check("clock")
         if value > seen["newest_state_ns"]:
             seen["ahead"].append(["clock message", value, seen["newest_state_ns"]])
@@ -103,7 +107,7 @@ def test_sim_time_never_runs_ahead_of_the_newest_state(tmp_path):
         if observer.poll() is None:
             observer.kill()
     # it followed the run (750 steps; DDS discovery of the late joiner takes some of the first ones)
-    assert report["states"] > 300 and abs(report["clocks"] - report["states"]) <= 1, report
+    assert report["states"] > 300 and abs(report["clocks"] - report["states"]) <= 10, report
     assert report["ahead"] == [], report  # now() never exceeded the newest state stamp it had
     with BagReader(out) as r:
         clocks = [t for _, t, _ in r.messages(["/clock"])]

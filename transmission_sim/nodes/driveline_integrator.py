@@ -7,9 +7,9 @@ Ports
     outputs  /driveline/input_request (rosgraph_msgs/Clock: start time t_k of a step whose inputs
              are wanted, up to ``lookahead`` steps ahead; nodes/clock_source.py),
              /driveline/state (DrivelineState, step k, stamp t_(k+1): its values are those at the
-             end of the step), /clock (= the stamp of the newest published /driveline/state, sent
-             when the next step begins and after the last: a node with use_sim_time never sees a
-             time for which no state exists),
+             end of the step), /clock (= the stamp of the newest /driveline/state, sent once every
+             reader has acknowledged that state: a node with use_sim_time never gets a time whose
+             state has not reached it),
              /driveline/bearing_forces (BearingForces, step k, when the model has a ``geometry:``;
              bearing reactions of 000 eq. 2-3 at the mesh-sample rate), /diagnostics (about 1 Hz)
 
@@ -18,7 +18,7 @@ Order inside exchange step k (lockstep)::
     wait until excitation[k] and command[k] are held (and housing[k - housing_window] when
         ``housing``), at most ``run.lockstep_timeout_s``, else fail naming the silent topic(s)
     keep the inputs requested up to step k + lookahead (refilled in bursts of lookahead/2)
-    publish /clock = t_k (the stamp of state k - 1, the newest published; k >= 1)
+    publish /clock up to t_k (state k - 1's stamp) once every reader has acknowledged that state
     out = simulator.step(excitation[k], command[k])      # N substeps of RK4
     publish /driveline/state for step k (stamp t_(k+1))          (after the last step: /clock = t_n)
 
@@ -143,6 +143,7 @@ class DrivelineIntegrator(Node):
 
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
         self.request_pub = self.create_publisher(Clock, INPUT_REQUEST_TOPIC, STEP_QOS)
+        self.clock_steps = 0  # /clock has been published up to t_(clock_steps)
         self.state_pub = self.create_publisher(DrivelineState, "/driveline/state", STEP_QOS)
         self.bearing_pub = (None if self.bearing_map is None else  # no geometry: the topic does not exist
                             self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS))
@@ -276,13 +277,20 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> 
     node.state_pub.publish(convert.driveline_state_msg(DrivelineState, end_ns, node.model, out))
 
 
-def _publish_clock(node: DrivelineIntegrator, steps_done: int) -> None:
-    """/clock = the stamp of the newest published state, t_(steps_done). Published when the next step
-    begins (and once after the last), not right after the state: the state then has a step's time
-    to reach its readers before a /clock that dates it (a reader on sim time must not see a time
-    whose state has not arrived; DDS keeps no order between two topics)."""
-    if steps_done > 0:
-        node.clock_pub.publish(Clock(clock=convert.stamp(steps_done * node.step_ns)))
+def _publish_clock(node: DrivelineIntegrator, steps_done: int, wait_s: float = 0.0) -> None:
+    """/clock up to the stamp of the newest published state, t_(steps_done), once every reader of
+    the states has acknowledged them (waiting up to ``wait_s``; 0: only if they already have).
+    Called when a step begins and after the last one (with the run's timeout): a reader on sim time
+    thus never gets a /clock before the state it dates has reached it (DDS keeps no order between
+    two topics, and a state is larger than a /clock). Every step's /clock is sent, in order, so the
+    bag holds one per state, as the ``simulate`` bag does."""
+    if steps_done <= node.clock_steps:
+        return
+    if not node.state_pub.wait_for_all_acked(Duration(seconds=wait_s)):
+        return  # not yet: the next step tries again
+    for k in range(node.clock_steps + 1, steps_done + 1):
+        node.clock_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+    node.clock_steps = steps_done
 
 
 def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
@@ -318,7 +326,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             break
         if announced - (k + 1) < (node.lookahead + 1) // 2:
             announce(k + 1 + node.lookahead)
-        _publish_clock(node, k)  # state k - 1 is the newest published
+        _publish_clock(node, k)  # up to state k - 1, the newest published, once acknowledged
         _integrate(node, k, node.excitation.pop(k), node.command.pop(k))
         done = k + 1
         now = time.monotonic()
@@ -334,7 +342,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
                 "real_time_factor": round(done * node.step_ns / convert.NS_PER_S / wall, 4),
                 **node.cpu_window.sample(done)}))
     wall = time.monotonic() - t_start
-    _publish_clock(node, done)
+    _publish_clock(node, done, node.timeout_s)
     sim_s = done * node.step_ns / convert.NS_PER_S
     return {"steps": done, "sim_time_s": sim_s, "wall_time_s": wall,
             "real_time_factor": sim_s / wall if wall > 0 else 0.0, "connect_wall_s": connect_s}
@@ -448,7 +456,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         pacer.begin_step(k, now)
         if k > 0:
             node.request_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
-            _publish_clock(node, k)  # state k - 1 is the newest published
+            _publish_clock(node, k)  # up to state k - 1, the newest published, once acknowledged
         for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
             external = topic == "/tcu/command" and node.external_tcu
             msg = take_input(queue, k, any_step=external)
@@ -479,7 +487,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     gc.enable()
     ps = pacer.summary()
     steps = ps.steps
-    _publish_clock(node, steps)
+    _publish_clock(node, steps, node.timeout_s)
     return {"steps": steps, "sim_time_s": steps * period_s, "wall_time_s": steps * period_s / ps.real_time_factor
             if ps.real_time_factor > 0 else 0.0, "real_time_factor": ps.real_time_factor,
             "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,
