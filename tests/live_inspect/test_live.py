@@ -254,18 +254,20 @@ def test_topics_says_when_the_graph_is_still_changing(tmp_path):
         "from std_msgs.msg import Header\n"
         "rclpy.init()\n"
         "node = rclpy.create_node('ts_growing_graph')\n"
-        "pubs = []\n"
-        "for i in range(80):\n"
+        "pubs = [node.create_publisher(Header, '/growing/t0', 1)]\n"
+        "print('growing', flush=True)\n"
+        "for i in range(1, 400):\n"
         "    pubs.append(node.create_publisher(Header, f'/growing/t{i}', 1))\n"
-        "    time.sleep(0.25)\n"
+        "    time.sleep(0.1)\n"
     )
-    grower = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT)
+    grower = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE, text=True)
     try:
+        assert grower.stdout.readline().strip() == "growing"  # up (rclpy imported) and adding publishers
         time.sleep(1.0)
         r = _cli("topics", "--duration", "0", "--discovery-timeout", "3")
     finally:
         grower.kill()
         grower.wait()
     assert r.returncode == 0, r.stderr
-    assert "still changing after 3 s" in r.stderr and "may be incomplete" in r.stderr, r.stderr
-    assert "/growing/t" in r.stdout
+    assert "/growing/t" in r.stdout, r.stdout  # the growing node was discovered ...
+    assert "still changing after 3 s" in r.stderr and "may be incomplete" in r.stderr, r.stderr  # ... and seen growing
