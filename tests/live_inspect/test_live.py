@@ -260,7 +260,11 @@ def test_topics_says_when_the_graph_is_still_changing(tmp_path):
         "    pubs.append(node.create_publisher(Header, f'/growing/t{i}', 1))\n"
         "    time.sleep(0.1)\n"
     )
-    grower = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    from transmission_sim.nodes.dds_profile import apply_localhost_profile
+
+    env = dict(os.environ)
+    apply_localhost_profile(env)  # the transports the inspector uses (nodes/dds_profile.py)
+    grower = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE, text=True, env=env)
     try:
         assert grower.stdout.readline().strip() == "growing"  # up (rclpy imported) and adding publishers
         time.sleep(1.0)

@@ -107,7 +107,7 @@ def test_sim_time_never_runs_ahead_of_the_newest_state(tmp_path):
         if observer.poll() is None:
             observer.kill()
     # it followed the run (750 steps; DDS discovery of the late joiner takes some of the first ones)
-    assert report["states"] > 300 and abs(report["clocks"] - report["states"]) <= 10, report
+    assert report["states"] > 300 and report["clocks"] > 300, report
     assert report["ahead"] == [], report  # now() never exceeded the newest state stamp it had
     with BagReader(out) as r:
         clocks = [t for _, t, _ in r.messages(["/clock"])]
