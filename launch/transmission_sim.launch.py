@@ -29,7 +29,7 @@ from launch_ros.actions import Node
 def _nodes(context, *_args, **_kwargs):
     from transmission_sim.launcher import node_parameters
     from transmission_sim.model import load_scenario
-    from transmission_sim.model.overrides import parse_set_items
+    from transmission_sim.model.overrides import run_overrides
 
     def arg(name: str) -> str:
         return LaunchConfiguration(name).perform(context).strip()
@@ -40,10 +40,7 @@ def _nodes(context, *_args, **_kwargs):
     items = arg("set").split()
     typed = {"duration_s": float(arg("duration") or 0.0), "exchange_step_s": float(arg("exchange_step") or 0.0),
              "set": items}  # fmt: skip
-    overrides = parse_set_items(items, source="launch argument set")
-    for name, key in (("duration_s", "run.duration_s"), ("exchange_step_s", "run.exchange_step_s")):
-        if typed[name] > 0.0:
-            overrides[key] = typed[name]
+    overrides = run_overrides({}, items, typed["duration_s"], typed["exchange_step_s"], source="launch argument set")
     scenario = load_scenario(scenario_path, overrides=overrides)  # bad input fails here, named
     logs.mkdir(parents=True, exist_ok=True)
     params = node_parameters(scenario_path, scenario, overrides, out, logs, realtime=arg("mode") == "realtime")

@@ -287,7 +287,7 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
     domain_id = default_domain_id() if domain_id is None else domain_id
     env = child_env(domain_id, discovery)
     n_steps = int(round(scenario.run.duration_s / scenario.run.exchange_step_s))
-    summary_file = logs / "integrator_summary.json"
+    summary_file = logs / "integrator_summary.json"  # as node_parameters names it for the integrator
     params = node_parameters(scenario_path.absolute(), scenario, overrides, out, logs, realtime, late_policy,
                              rt_priority, cpu)
     procs: dict[str, subprocess.Popen[bytes]] = {}

@@ -21,9 +21,25 @@ from typing import Any
 from .errors import ModelError
 from .yamlio import parse_scalar
 
-__all__ = ["apply_overrides", "parse_set_items", "split_path"]
+__all__ = ["apply_overrides", "parse_set_items", "run_overrides", "split_path"]
 
 _SEGMENT = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+
+
+def run_overrides(base: Mapping[str, Any], set_items: list[str], duration_s: float, exchange_step_s: float,
+                  source: str) -> dict[str, Any]:
+    """The overrides a node's typed parameters (or the launch file's arguments) select: ``base``,
+    then the ``PATH=VALUE`` items, then ``run.duration_s`` / ``run.exchange_step_s`` where > 0 s.
+
+    Raises:
+        ModelError: A malformed item (:func:`parse_set_items`), naming ``source``.
+    """
+    overrides = dict(base)
+    overrides.update(parse_set_items(set_items, source=source))
+    for value, key in ((duration_s, "run.duration_s"), (exchange_step_s, "run.exchange_step_s")):
+        if float(value) > 0.0:
+            overrides[key] = float(value)
+    return overrides
 
 
 def parse_set_items(items: list[str], source: str = "--set") -> dict[str, Any]:

@@ -28,7 +28,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from transmission_sim.model import ModelError, load_scenario
-from transmission_sim.model.overrides import parse_set_items
+from transmission_sim.model.overrides import run_overrides
 from transmission_sim.nodes.dds_profile import apply_localhost_profile
 
 EXIT_OK = 0
@@ -149,10 +149,8 @@ def load_node_scenario(node: Node) -> Any:
         raise ModelError(path, "overrides (ros parameter)", f"not a JSON object: {err}") from err
     if not isinstance(overrides, dict):
         raise ModelError(path, "overrides (ros parameter)", f"not a JSON object, got {type(overrides).__name__}")
-    overrides.update(parse_set_items(list(values["set"] or []), source="ros parameter set"))
-    for name, key in (("duration_s", "run.duration_s"), ("exchange_step_s", "run.exchange_step_s")):
-        if float(values[name]) > 0.0:
-            overrides[key] = float(values[name])
+    overrides = run_overrides(overrides, list(values["set"] or []), values["duration_s"], values["exchange_step_s"],
+                              source="ros parameter set")
     scenario = load_scenario(path, overrides=overrides)
     node.get_logger().info(f"scenario {scenario.name}: {scenario.run.n_steps} steps of "
                            f"{scenario.run.exchange_step_s:g} s (substep {scenario.run.substep_s:g} s), overrides "
