@@ -6,7 +6,7 @@ VENV := .venv
 ENV := tools/ros_env.sh
 DEPS_STAMP := $(VENV)/.stamp-deps
 BUILD_STAMP := install/.stamp-build
-SCENARIO ?= config/scenarios/mt_rattle_3rd_overdrive.yaml
+SCENARIO ?= config/scenarios/mt_rattle_3rd_vehicle_950rpm.yaml
 DEMO_OUT ?= out/demo
 
 .PHONY: setup demo test test-model bench clean

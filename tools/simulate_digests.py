@@ -42,6 +42,9 @@ RUNS: dict[str, float | None] = {
     "mt_rattle_td4_150": 0.2,
     "mt_rattle_td4_200": 0.2,
     "mt_rattle_td4_220": 0.2,
+    "mt_rattle_3rd_vehicle_850rpm": 0.2,
+    "mt_rattle_3rd_vehicle_950rpm": 0.2,
+    "mt_runup_3rd_vehicle": 0.2,
 }
 # variants run with overrides: name -> (shipped scenario, sim time (s), overrides). Smoothed contact
 # takes the plain-RK4 kernel (kernel.advance_plain), which no shipped scenario uses as shipped.

@@ -14,6 +14,7 @@ from .clutch_damper import ClutchDamper
 from .drag import Drag
 from .dual_mass_flywheel import DualMassFlywheel
 from .engine_map import EngineMap
+from .firing_torque import FiringTorque
 from .friction_clutch import FrictionClutch
 from .friction_damper import FrictionDamper
 from .gear_mesh import GearMesh, StiffnessHarmonic
@@ -40,6 +41,7 @@ __all__ = [
     "Coupling",
     "Drag",
     "Element",
+    "FiringTorque",
     "FrictionClutch",
     "GearMesh",
     "LoadTorque",
@@ -58,7 +60,7 @@ __all__ = [
 # Speed/angle couplings of the kernel's "nl" slot (base.NlElement, docs/shifting_elements.md):
 # registering one is its line here; nl_dispatch builds the kernel dispatch from this tuple.
 NL_TYPES: tuple[type[NlElement], ...] = (EngineMap, Tyre, RoadLoad, DualMassFlywheel, WetClutchDrag, IdleGearDrag,
-                                         SpeedController, FrictionDamper, SplinedHub)  # fmt: skip
+                                         SpeedController, FrictionDamper, SplinedHub, FiringTorque)  # fmt: skip
 
 Coupling = Union[
     Shaft,
