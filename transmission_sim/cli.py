@@ -147,9 +147,46 @@ def _note_incomplete(bag: Path) -> None:
         print(f"transmission-sim: note: {bag}: {note}", file=sys.stderr)
 
 
+def _positive_number(text: str) -> float:
+    """argparse type of ``indices --cycles``: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0.0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a number of engine cycles > 0, got {text!r}")
+    return value
+
+
+def _indices_order_track(args: argparse.Namespace) -> int:
+    """``indices --order-track``: the window and run-up tables (text, or ``--json``), ``--plot`` PNG."""
+    if not args.order_track:
+        raise ValueError("--cycles and --plot go with --order-track")
+    if args.shift_events or args.clunk:
+        raise ValueError("--order-track does not combine with --shift-events or --clunk")
+    plot = Path(args.plot) if args.plot is not None else None
+    if plot is not None and plot.exists():
+        raise FileExistsError(f"{plot}: --plot file already exists; choose a new one")
+    if plot is not None and not plot.parent.is_dir():
+        raise FileNotFoundError(f"{plot}: --plot directory {plot.parent} does not exist")
+    from transmission_sim.analysis.order_tracking import DEFAULT_CYCLES, order_track_from_bag
+
+    _note_incomplete(Path(args.bag))
+    cycles = DEFAULT_CYCLES if args.cycles is None else args.cycles
+    table = order_track_from_bag(Path(args.bag), skip_s=args.skip, cycles=cycles)
+    if plot is not None:
+        from transmission_sim.report.order_figure import write_order_figure
+
+        write_order_figure(table, plot)
+    print(table.to_json() if args.json else table.to_text())
+    return 0
+
+
 def cmd_indices(args: argparse.Namespace) -> int:
     from transmission_sim.analysis import indices_from_bag
 
+    if args.order_track or args.cycles is not None or args.plot is not None:
+        return _indices_order_track(args)
     _note_incomplete(Path(args.bag))
     table = indices_from_bag(Path(args.bag), skip_s=args.skip)
     if not (args.shift_events or args.clunk):
@@ -216,6 +253,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def cmd_ensemble(args: argparse.Namespace) -> int:
+    from transmission_sim.sweep.ensemble_command import run
+
+    return run(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY
 
@@ -262,6 +305,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped (s); default: the run's indices.skip_s")
     p.add_argument("--shift-events", action="store_true", help="also the shift events found (000 event kinds)")
     p.add_argument("--clunk", action="store_true", help="also peak-to-peak / RMS housing acceleration per event window")
+    p.add_argument("--order-track", action="store_true",
+                   help="instead: indices per window of engine cycles against engine speed, and a run-up table "
+                        "in 25 rpm bins (docs/reports_and_sweeps.md)")
+    p.add_argument("--cycles", type=_positive_number, default=None, metavar="N",
+                   help="--order-track: engine cycles of 2 crank revolutions (4 pi rad) per window (default 4)")
+    p.add_argument("--plot", default=None, metavar="FILE.png",
+                   help="--order-track: also write a PNG of relative acceleration p-p and RI against engine speed "
+                        "(must not exist)")
     p.set_defaults(func=cmd_indices)
     p = sub.add_parser("modes", help="natural frequencies and mode shapes of the linearized model")
     p.add_argument("model", help="model or scenario YAML")
@@ -296,6 +347,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep", help="parameter study: offline runs on all cores or a Dask cluster, resumable")
     add_sweep_arguments(p)
     p.set_defaults(func=cmd_sweep)
+    from transmission_sim.sweep.ensemble_command import add_arguments as add_ensemble_arguments
+
+    p = sub.add_parser("ensemble", help="N runs, torque perturbed by 1e-9: mean and confidence interval of the rattle indices")
+    add_ensemble_arguments(p)
+    p.set_defaults(func=cmd_ensemble)
     return parser
 
 

@@ -42,7 +42,6 @@ All functions are pure numpy over arrays; :func:`shift_events_from_bag` reads a 
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -54,6 +53,7 @@ import numpy as np
 import numpy.typing as npt
 
 from transmission_sim.analysis.errors import AnalysisError
+from transmission_sim.analysis.run_scenario import scenario_of_bag
 from transmission_sim.bag import BagError, BagReader
 
 __all__ = [
@@ -336,17 +336,7 @@ def find_shift_events(
 
 
 def _model_of_bag(path: Path, custom: Mapping[str, str]) -> Any:
-    from transmission_sim.model.scenario import load_scenario
-
-    scn = custom.get("transmission_sim.scenario_path")
-    if not scn:
-        raise AnalysisError(f"{path}: no model given and metadata.yaml names no scenario "
-                            "(custom_data transmission_sim.scenario_path)")
-    overrides = json.loads(custom.get("transmission_sim.overrides", "{}") or "{}")
-    try:
-        return load_scenario(scn, overrides or None).model
-    except Exception as err:  # ModelError, OSError: the scenario moved or changed
-        raise AnalysisError(f"{path}: cannot load the scenario {scn!r} it was run from: {err}") from err
+    return scenario_of_bag(path, custom, "no model given").model
 
 
 def shift_events_from_bag(bag_path: Path | str, model: Any = None, **thresholds: Any) -> list[ShiftEvent]:

@@ -7,7 +7,9 @@ on all local cores or a Dask cluster, resumable, with tables and plots.
 - :mod:`.worker`: :func:`run_point` (simulate + indices of one point; never raises).
 - :mod:`.runner`: :func:`run_sweep` (process pool or Dask, resume, progress).
 - :mod:`.results`: per-point ``result.json``, ``results.json`` / ``results.csv``.
-- :mod:`.plots`: bar charts, colour maps.
+- :mod:`.plots`: bar charts, colour maps (error bars for ensembles).
+- :mod:`.ensemble`: N perturbed members per point (``engine.mean_torque_nm * (1 + k * eps)``),
+  their aggregation and trend lines; :mod:`.ensemble_command`: ``transmission-sim ensemble``.
 - :mod:`.errors`: :class:`SweepError`.
 """
 

@@ -4,7 +4,7 @@
 
     transmission-sim sweep SCENARIO --set PATH=VALUES [--link PATH=VALUES] ... [--grid | --samples N]
                            --out DIR [--workers N] [--scheduler tcp://HOST:PORT] [--duration S]
-                           [--seed N] [--retry-failed]
+                           [--seed N] [--retry-failed] [--ensemble N]
     transmission-sim sweep --study config/studies/FILE.yaml --out DIR [same options]
     transmission-sim sweep --study A.yaml --study B.yaml --out DIR      # each into DIR/<study name>
 
@@ -56,7 +56,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s of every point (s)")
     p.add_argument("--retry-failed", action="store_true", help="rerun points whose stored result failed")
     p.add_argument("--metrics", metavar="NAMES", help="comma-separated: rattle (default), clunk (000 clunk indices per shift "
-                                     "window; needs housing.frf)")
+                                     "window; needs housing.frf), indices (every numeric rattle index)")
+    p.add_argument("--ensemble", type=int, metavar="N",
+                   help="run every point as N >= 2 members (engine.mean_torque_nm * (1 + k * 1e-9)) and report the "
+                        "mean and 95 %% interval of each metric (default: the study's ensemble, else one run)")
 
 
 def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepPlan:
@@ -79,14 +82,14 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         fixed = dict(plan.fixed)
         axes = list(plan.axes)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
-        scenario, name, metrics = plan.scenario, plan.name, plan.metrics
+        scenario, name, metrics, ensemble = plan.scenario, plan.name, plan.metrics, plan.ensemble
     else:
         if not args.scenario:
             raise SweepError("give a SCENARIO (or --study FILE)")
         scenario, name = Path(args.scenario), ""
         fixed, axes = {}, []
         mode, samples, seed = "grid", 0, None
-        metrics = ("rattle",)
+        metrics, ensemble = ("rattle",), 0
     if args.metrics:
         metrics = tuple(m.strip() for m in args.metrics.split(",") if m.strip())
     for a in axes_from_cli(params):
@@ -108,6 +111,10 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         mode = "grid"
     if args.seed is not None:
         seed = int(args.seed)
+    if args.ensemble is not None:
+        if args.ensemble < 2:
+            raise SweepError(f"--ensemble must be >= 2 members (an interval needs two), got {args.ensemble}")
+        ensemble = args.ensemble
     if not Path(scenario).is_file():
         raise SweepError(f"{scenario}: scenario file does not exist")
     if seed is None:
@@ -116,7 +123,7 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         raise SweepError("no parameter to sweep: give a --set PATH=VALUES with more than one value")
     return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
                      mode=mode, samples=samples,  # type: ignore[arg-type]
-                     seed=seed, fixed=fixed, name=name, metrics=metrics)
+                     seed=seed, fixed=fixed, name=name, metrics=metrics, ensemble=ensemble)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -17,6 +17,10 @@ path. Its id is the first 16 hex digits of the sha1 of the point's overrides as 
 keys and no spaces (integers as floats), so the same configuration has the same id in every
 run, resumed or on Dask.
 
+With ``ensemble`` N (>= 2) every point runs as N **members** (:mod:`.ensemble`: member k runs
+``engine.mean_torque_nm`` times ``1 + k * eps``), each a configuration with its own id; the
+points and their ids are those of the plan without ``ensemble``.
+
 Study file (YAML; ``scenario`` relative to the study file)::
 
     name: seed004_td4_drag
@@ -27,6 +31,8 @@ Study file (YAML; ``scenario`` relative to the study file)::
     seed: 0                     # samples mode; default: the scenario's run.seed
     duration_s: 1.5             # optional: run.duration_s
     metrics: [rattle]           # optional: rattle (default) and/or clunk (000 per shift window)
+                                #   and/or indices (every numeric index of the IndexTable)
+    ensemble: 16                # optional: N perturbed members per point, mean and 95 % interval
     set: {indices.skip_s: 1.0}  # optional fixed overrides
     parameters:
       - path: model.couplings.drag_unloaded.coefficient_nms_rad
@@ -49,6 +55,7 @@ from transmission_sim.sweep.errors import SweepError
 from transmission_sim.sweep.values import ValueSpec, clean_float, parse_values, spec_from_yaml
 
 __all__ = [
+    "ENSEMBLE_EPS",
     "Axis",
     "Point",
     "SweepPlan",
@@ -59,8 +66,11 @@ __all__ = [
 ]
 
 Mode = Literal["grid", "samples"]
-METRIC_KINDS = ("rattle", "clunk")
+METRIC_KINDS = ("rattle", "clunk", "indices")
 """Metric groups a point can report (``SweepPlan.metrics``; worker.run_point)."""
+
+ENSEMBLE_EPS = 1e-9
+"""Default relative step of the ensemble perturbation (:mod:`.ensemble`)."""
 
 
 @dataclass(frozen=True)
@@ -91,12 +101,15 @@ class Point:
         index: Position in the plan (0-based).
         overrides: Fixed + swept overrides, dotted path -> value.
         coords: Per axis, the index of its value (grid) or -1 (samples).
+        member: k of an ensemble member (:mod:`.ensemble`; it shares index and coords with its
+            point), ``None`` for a point of the plan.
     """
 
     id: str
     index: int
     overrides: dict[str, Any]
     coords: tuple[int, ...]
+    member: int | None = None
 
 
 def _id_value(v: Any) -> Any:
@@ -128,7 +141,11 @@ class SweepPlan:
         fixed: Overrides applied to every point.
         name: Study name ("" for a command-line sweep).
         metrics: What each point reports: ``rattle`` (rattle indices and losses per mesh) and/or
-            ``clunk`` (000 clunk indices per shift-event window, from the housing acceleration).
+            ``clunk`` (000 clunk indices per shift-event window, from the housing acceleration)
+            and/or ``indices`` (every numeric index of the IndexTable, a superset of ``rattle``).
+        ensemble: Members per point (>= 2), 0 = one run per point.
+        ensemble_eps: Relative torque step between members (> 0).
+        ensemble_first: k of the first member (>= 0; another value draws other members).
     """
 
     scenario: Path
@@ -139,10 +156,19 @@ class SweepPlan:
     fixed: dict[str, Any] = field(default_factory=dict)
     name: str = ""
     metrics: tuple[str, ...] = ("rattle",)
+    ensemble: int = 0
+    ensemble_eps: float = ENSEMBLE_EPS
+    ensemble_first: int = 0
 
     def __post_init__(self) -> None:
-        if not self.axes:
+        if not self.axes and (not self.ensemble or self.mode == "samples"):  # an ensemble of one grid point needs none
             raise SweepError("no parameter to sweep: give at least one --set PATH=VALUES")
+        if self.ensemble == 1 or self.ensemble < 0:
+            raise SweepError(f"ensemble must be >= 2 members (an interval needs two), got {self.ensemble}")
+        if not (math.isfinite(self.ensemble_eps) and self.ensemble_eps > 0.0):
+            raise SweepError(f"ensemble eps must be a finite number > 0, got {self.ensemble_eps!r}")
+        if self.ensemble_first < 0:
+            raise SweepError(f"ensemble first member must be >= 0, got {self.ensemble_first}")
         paths = [a.path for a in self.axes] + [p for a in self.axes for p, _ in a.linked]
         dup = sorted({p for p in paths if paths.count(p) > 1})
         if dup:
@@ -239,7 +265,11 @@ class SweepPlan:
                 "samples": self.samples if self.mode == "samples" else None,
                 "seed": self.seed if self.mode == "samples" else None,
                 "fixed_overrides": dict(self.fixed), "parameters": [a.to_dict() for a in self.axes],
-                "metric_kinds": list(self.metrics)}
+                "metric_kinds": list(self.metrics),
+                **({"ensemble": {"runs": self.ensemble, "eps": self.ensemble_eps, "first": self.ensemble_first,
+                                 "perturbation": "engine.mean_torque_nm * (1 + k * eps), "
+                                                 "k = first .. first + runs - 1"}}
+                   if self.ensemble else {})}
 
 
 def _split_assignment(item: str, flag: str) -> tuple[str, str]:
@@ -300,7 +330,7 @@ def load_study(path: Path | str) -> SweepPlan:
     if not isinstance(raw, dict):
         raise SweepError(f"{path}: expected a mapping")
     known = {"name", "description", "scenario", "mode", "samples", "seed", "duration_s", "set", "parameters",
-             "metrics"}
+             "metrics", "ensemble"}
     unknown = sorted(set(raw) - known)
     if unknown:
         raise SweepError(f"{path}: {unknown[0]}: unknown key (keys: {', '.join(sorted(known))})")
@@ -341,10 +371,14 @@ def load_study(path: Path | str) -> SweepPlan:
         raise SweepError(f"{path}: metrics: expected a list of {', '.join(METRIC_KINDS)}")
     samples = int(raw.get("samples", 0) or 0)
     seed = raw.get("seed")
+    ensemble = raw.get("ensemble", 0)
+    if "ensemble" in raw and (isinstance(ensemble, bool) or not isinstance(ensemble, int) or ensemble < 2):
+        raise SweepError(f"{path}: ensemble: expected a number of members >= 2, got {ensemble!r}")
     try:
         return SweepPlan(scenario=scenario, axes=tuple(axes), mode=mode, samples=samples,
                          seed=int(seed) if seed is not None else scenario_seed(scenario, fixed),
-                         fixed=fixed, name=str(raw.get("name", path.stem)), metrics=tuple(metrics))
+                         fixed=fixed, name=str(raw.get("name", path.stem)), metrics=tuple(metrics),
+                         ensemble=ensemble)
     except SweepError as err:
         raise SweepError(f"{path}: {err}") from err
 

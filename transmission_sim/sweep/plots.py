@@ -12,6 +12,9 @@
 
 Axes with a single value are fixed and do not count. Figures have the report size
 (:data:`transmission_sim.report.figures.FIGURE_PIXELS`).
+
+An ensemble sweep (:mod:`.ensemble`) draws the mean of each point with its 95 % interval of the
+mean as an error bar (bars and sample lines); a colour map shows the means.
 """
 
 from __future__ import annotations
@@ -62,6 +65,28 @@ def _value(row: dict[str, Any], key: str) -> float:
     return float(v) if isinstance(v, int | float) else math.nan
 
 
+def _errors(rows: Sequence[dict[str, Any]], key: str, means: np.ndarray,
+            at: Sequence[int]) -> np.ndarray | None:
+    """``yerr`` (2 x n: mean - ci_low, ci_high - mean) for ``means[at[i]]`` from the rows' ensemble
+    ``stats``; ``None`` when no row has an interval (no ensemble)."""
+    err = np.zeros((2, means.size))
+    found = False
+    for i, r in zip(at, rows, strict=True):
+        s = r.get("stats", {}).get(key) if r["status"] == "ok" else None
+        if s and s.get("ci_low") is not None and math.isfinite(means[i]):
+            err[:, i] = (means[i] - s["ci_low"], s["ci_high"] - means[i])
+            found = True
+    return err if found else None
+
+
+def _ensemble_note(rows: Sequence[dict[str, Any]], bars: bool = True) -> str:
+    """Title suffix of an ensemble sweep ("" otherwise)."""
+    n = max((len(r.get("members", [])) for r in rows), default=0)
+    if not n:
+        return ""
+    return f"\nmean of {n} ensemble members" + (", error bars: 95 % interval of the mean" if bars else "")
+
+
 def _axis_label(axis: Axis) -> str:
     return axis.path
 
@@ -104,7 +129,8 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     for r in rows:
         values[r["coords"][j]] = _value(r, key)
     x = np.arange(len(labels))
-    ax.bar(x, np.nan_to_num(values, nan=0.0), color="tab:blue")
+    yerr = _errors(rows, key, values, [r["coords"][j] for r in rows])
+    ax.bar(x, np.nan_to_num(values, nan=0.0), color="tab:blue", yerr=yerr, capsize=4 if yerr is not None else 0)
     for xi, v in zip(x, values, strict=True):
         ok = math.isfinite(v)
         ax.annotate(f"{v:.3g}" if ok else "failed / pending", xy=(xi, v if ok else 0.0),
@@ -112,7 +138,7 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     ax.set_xticks(x, labels, rotation=30 if len(labels) > 8 else 0, fontsize=8)
     ax.set_xlabel(_axis_label(axis))
     ax.set_ylabel(f"{title} ({unit})")
-    ax.set_title(f"{title} over {axis.path}{_linked_note([axis])}", fontsize=10)
+    ax.set_title(f"{title} over {axis.path}{_linked_note([axis])}{_ensemble_note(rows)}", fontsize=10)
     ax.grid(True, axis="y", alpha=0.3)
     return fig
 
@@ -204,7 +230,7 @@ def _map(plan: SweepPlan, axes: tuple[tuple[int, Axis], tuple[int, Axis]], rows:
     ax.set_ylabel(_axis_label(ax_y))
     failed = int(np.count_nonzero(~np.isfinite(z)))
     ax.set_title(f"{title}" + (f"  ({failed} failed / pending points blank)" if failed else "")
-                 + _linked_note([ax_x, ax_y]), fontsize=10)
+                 + _linked_note([ax_x, ax_y]) + _ensemble_note(rows, bars=False), fontsize=10)
     return fig
 
 
@@ -216,6 +242,9 @@ def _samples(plan: SweepPlan, axes: Sequence[Axis], rows: Sequence[dict[str, Any
     if len(axes) == 1:
         order = np.argsort(xs)
         ax.plot(xs[order], vals[order], "o-", ms=4)
+        yerr = _errors(rows, key, vals, range(len(rows)))
+        if yerr is not None:
+            ax.errorbar(xs[order], vals[order], yerr=yerr[:, order], fmt="none", capsize=3, color="tab:blue")
         ax.set_ylabel(f"{title} ({unit})")
     else:
         ys = np.array([float(r["overrides"][axes[1].path]) for r in rows])
@@ -227,7 +256,8 @@ def _samples(plan: SweepPlan, axes: Sequence[Axis], rows: Sequence[dict[str, Any
     if _log_axis(axes[0]):
         ax.set_xscale("log")
     ax.set_xlabel(_axis_label(axes[0]))
-    ax.set_title(f"{title} (Latin hypercube, {len(rows)} points){_linked_note(axes)}", fontsize=10)
+    ax.set_title(f"{title} (Latin hypercube, {len(rows)} points){_linked_note(axes)}{_ensemble_note(rows)}",
+                 fontsize=10)
     ax.grid(True, alpha=0.3)
     return fig
 

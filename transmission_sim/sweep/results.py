@@ -9,6 +9,12 @@ Layout of a sweep directory::
     DIR/results.json, results.csv   every point of the plan in plan order (pending ones too)
     DIR/plots/*.png                 see :mod:`.plots`
 
+With an ensemble (:mod:`.ensemble`) ``points/<id>/`` holds the members (their own ids; a
+member's ``result.json`` also has its ``member`` k), and each row of ``results.*`` is a plan point
+aggregated over its members: the means under the metric names, and in ``results.csv`` after each
+numeric metric ``<metric>.std``, ``<metric>.ci_low``, ``<metric>.ci_high`` (95 % interval of the
+mean) and a ``members_ok`` column; ``results.json`` also holds the ``trend`` lines.
+
 ``result.json`` is written atomically (a temporary file in the same directory, then
 ``os.replace``), so a point either has a complete result or none; a point with a result is
 finished and never recomputed (failed points only with ``retry_failed``). Everything in
@@ -25,9 +31,12 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from transmission_sim.sweep.plan import Point, SweepPlan
+
+if TYPE_CHECKING:  # .ensemble imports numpy: not at import time, see worker.py
+    from transmission_sim.sweep.ensemble import Groups
 
 __all__ = [
     "FINISHED",
@@ -79,9 +88,12 @@ def read_result(out: Path, point_id: str) -> dict[str, Any] | None:
 
 def result_record(point: Point, status: str, metrics: dict[str, Any] | None = None,
                   error: str | None = None, bag: bool = True) -> dict[str, Any]:
-    """The content of a point's ``result.json``."""
-    return {"id": point.id, "overrides": point.overrides, "status": status, "error": error,
-            "metrics": metrics or {}, "bag": f"points/{point.id}/bag" if bag else None}
+    """The content of a point's ``result.json`` (an ensemble member's also says its ``member`` k)."""
+    record = {"id": point.id, "overrides": point.overrides, "status": status, "error": error,
+              "metrics": metrics or {}, "bag": f"points/{point.id}/bag" if bag else None}
+    if point.member is not None:
+        record["member"] = point.member
+    return record
 
 
 def write_result(out: Path, record: dict[str, Any], timing: dict[str, Any] | None = None) -> None:
@@ -92,8 +104,15 @@ def write_result(out: Path, record: dict[str, Any], timing: dict[str, Any] | Non
     atomic_write_text(d / "result.json", json.dumps(record, indent=2, allow_nan=False) + "\n")
 
 
-def table_rows(plan: SweepPlan, points: Sequence[Point], out: Path) -> list[dict[str, Any]]:
-    """One row per plan point: index, id, overrides, status, error, metrics, bag."""
+def table_rows(plan: SweepPlan, points: Sequence[Point], out: Path,
+               groups: Groups | None = None) -> list[dict[str, Any]]:
+    """One row per plan point: index, id, overrides, status, error, metrics, bag; with ``groups``
+    (the members of each point, :func:`~.ensemble.ensemble_groups`) aggregated over its members."""
+    if groups is not None:
+        from transmission_sim.sweep.ensemble import ensemble_row
+
+        return [ensemble_row(p, groups[p.id], {m.id: read_result(out, m.id) for m in groups[p.id]})
+                for p in points]
     rows = []
     for p in points:
         stored = read_result(out, p.id)
@@ -122,23 +141,51 @@ def _csv_value(v: Any) -> str:
     return str(v)
 
 
-def write_tables(plan: SweepPlan, points: Sequence[Point],
-                 out: Path) -> tuple[Path, Path, list[dict[str, Any]]]:
-    """Write ``results.json`` and ``results.csv`` (atomically) and return their paths and rows."""
-    rows = table_rows(plan, points, out)
+_STAT_COLUMNS = ("std", "ci_low", "ci_high")
+"""Per numeric metric of an ensemble row: the ``stats`` fields written after its mean."""
+
+
+def _columns(rows: Sequence[dict[str, Any]], metrics: Sequence[str],
+             ensemble: bool) -> list[tuple[str, str, str | None]]:
+    """CSV columns ``(header, metric, stats field or None for the value)``."""
+    if not ensemble:
+        return [(m, m, None) for m in metrics]
+    numeric = {k for r in rows for k in r.get("stats", {})}
+    cols: list[tuple[str, str, str | None]] = []
+    for m in metrics:
+        cols.append((m, m, None))
+        cols.extend((f"{m}.{f}", m, f) for f in _STAT_COLUMNS if m in numeric)
+    return cols
+
+
+def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path,
+                 groups: Groups | None = None) -> tuple[Path, Path, list[dict[str, Any]]]:
+    """Write ``results.json`` and ``results.csv`` (atomically) and return their paths and rows.
+
+    ``groups``: the members of each point of an ensemble plan (:func:`table_rows`)."""
+    rows = table_rows(plan, points, out, groups)
     metrics = _metric_names(rows)
     counts = {s: sum(1 for r in rows if r["status"] == s) for s in ("ok", "failed", "pending")}
     doc = {**plan.to_dict(), "metrics": metrics, "counts": counts, "points": rows}
+    ensemble = groups is not None
+    if ensemble:
+        from transmission_sim.sweep.ensemble import trend_lines
+
+        doc["trend"] = trend_lines(plan, points, rows)
     json_path, csv_path = out / "results.json", out / "results.csv"
     atomic_write_text(json_path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
     param_cols = [a.path for a in plan.axes] + [p for a in plan.axes for p, _ in a.linked]
+    cols = _columns(rows, metrics, ensemble)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["index", "id", "status", *param_cols, *metrics, "error"])
+    w.writerow(["index", "id", "status", *param_cols, *(c[0] for c in cols),
+                *(["members_ok"] if ensemble else []), "error"])
     for r in rows:
+        values = [r["metrics"].get(m) if f is None else r.get("stats", {}).get(m, {}).get(f) for _, m, f in cols]
+        ok_members = [sum(m["status"] == "ok" for m in r.get("members", []))] if ensemble else []
         w.writerow([r["index"], r["id"], r["status"],
                     *(_csv_value(r["overrides"].get(c)) for c in param_cols),
-                    *(_csv_value(r["metrics"].get(m)) for m in metrics),
+                    *(_csv_value(v) for v in values), *ok_members,
                     _csv_value(r["error"])])
     atomic_write_text(csv_path, buf.getvalue())
     return json_path, csv_path, rows

@@ -12,6 +12,11 @@ Order of :func:`run_sweep`::
         each result -> DIR/points/<id>/result.json (atomic) as soon as it arrives
     finally (also on Ctrl-C): results.json, results.csv, plots from what is finished
 
+With ``plan.ensemble`` N, each point is first expanded into its N members (:mod:`.ensemble`; a
+point whose scenario does not load stays one failed run); the members are then what is
+finished, validated (one load per point: the members differ only in the torque) and run, and
+the tables aggregate them per point.
+
 Executors (same tasks, same results, so the same files):
 
 - local (default): ``concurrent.futures.ProcessPoolExecutor`` (spawn context) with ``workers``
@@ -36,7 +41,7 @@ import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from transmission_sim.sweep.errors import SweepError
 from transmission_sim.sweep.plan import Point, SweepPlan
@@ -49,6 +54,9 @@ from transmission_sim.sweep.results import (
     write_tables,
 )
 from transmission_sim.sweep.worker import init_worker, run_point
+
+if TYPE_CHECKING:
+    from transmission_sim.sweep.ensemble import Groups
 
 __all__ = ["Progress", "SweepOutcome", "run_sweep", "validate_point"]
 
@@ -72,6 +80,8 @@ class SweepOutcome:
         plot_note: Why plots are missing ("" if none).
         interrupted: Ctrl-C stopped it (the tables hold what finished).
         workers: Local processes used (0 in-process), or the scheduler address.
+        members: Ensemble members per point (0: none; then computed / reused count member runs).
+        trend: Ensemble trend lines (:func:`~.ensemble.trend_lines`), heading first.
     """
 
     out: Path
@@ -89,21 +99,26 @@ class SweepOutcome:
     plot_note: str
     interrupted: bool
     workers: int | str
+    members: int = 0
+    trend: tuple[str, ...] = ()
 
     def to_text(self) -> str:
         """Short human summary."""
-        rate = (f", {self.computed / self.compute_time_s * 60.0:.1f} points/min"
+        unit = "runs" if self.members else "points"
+        rate = (f", {self.computed / self.compute_time_s * 60.0:.1f} {unit}/min"
                 if self.computed and self.compute_time_s > 0 else "")
+        each = f", {self.members} ensemble members each" if self.members else ""
         lines = [
-            f"points           {self.total} ({self.ok} ok, {self.failed} failed, {self.pending} pending)",
-            f"computed         {self.computed} in {self.compute_time_s:.1f} s on {self.workers} "
-            f"worker(s){rate}; {self.reused} reused from an earlier run",
+            f"points           {self.total} ({self.ok} ok, {self.failed} failed, {self.pending} pending){each}",
+            f"computed         {self.computed}{' runs' if self.members else ''} in {self.compute_time_s:.1f} s on "
+            f"{self.workers} worker(s){rate}; {self.reused} reused from an earlier run",
             f"results          {self.results_csv}\n                 {self.results_json}",
         ]
         if self.plots:
             lines.append(f"plots            {self.plots[0].parent} ({len(self.plots)} PNG)")
         elif self.plot_note:
             lines.append(f"plots            none: {self.plot_note}")
+        lines += [("trend            " if i == 0 else " " * 17) + t for i, t in enumerate(self.trend)]
         if self.interrupted:
             lines.append("interrupted      run the same command again to resume")
         return "\n".join(lines)
@@ -275,16 +290,25 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
     if scheduler is not None and not scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         raise SweepError(f"--scheduler {scheduler!r}: expected tcp://HOST:PORT")
     points = plan.points()
-    stored = {p.id: read_result(out, p.id) for p in points} if out.exists() else {}
+    groups: Groups | None = None
+    if plan.ensemble:
+        from transmission_sim.sweep.ensemble import ensemble_groups
+
+        groups, load_errors = ensemble_groups(plan, points)
+    runs = points if groups is None else [m for p in points for m in groups[p.id]]
+    stored = {p.id: read_result(out, p.id) for p in runs} if out.exists() else {}
     finished = {i for i, r in stored.items()
                 if r is not None and (r["status"] == "ok" or not retry_failed)}
     pending: list[Point] = []
     queued: set[str] = set()
-    for p in points:  # a configuration listed twice (repeated values) runs once
+    for p in runs:  # a configuration listed twice (repeated values) runs once
         if p.id not in finished and p.id not in queued:
             pending.append(p)
             queued.add(p.id)
-    invalid = {p.id: err for p in pending if (err := validate_point(scenario, p.overrides)) is not None}
+    if groups is None:
+        invalid = {p.id: err for p in pending if (err := validate_point(scenario, p.overrides)) is not None}
+    else:  # the points were loaded by ensemble_groups
+        invalid = {p.id: load_errors[p.id] for p in pending if p.id in load_errors}
     if pending and not finished and len(invalid) == len(pending):
         first = pending[0]
         raise SweepError(f"every point of the sweep is invalid; point {first.id} "
@@ -299,7 +323,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         raise
 
     n_workers = (os.cpu_count() or 1) if workers is None else workers
-    bar = Progress(len(set(p.id for p in points)), progress)
+    bar = Progress(len(set(p.id for p in runs)), progress)
     counts = {"done": len(finished), "failed": sum(1 for i in finished if stored[i]["status"] == "failed"),
               "computed": 0}
 
@@ -341,7 +365,12 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         _close(client)
         compute_s = time.monotonic() - t_compute
         bar.close()
-        json_path, csv_path, rows = write_tables(plan, points, out)
+        json_path, csv_path, rows = write_tables(plan, points, out, groups)
+    trend: list[str] = []
+    if groups is not None:
+        from transmission_sim.sweep.ensemble import trend_lines
+
+        trend = trend_lines(plan, points, rows)
     plots: list[Path] = []
     note = ""
     try:
@@ -356,7 +385,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         out=out, total=len(points), ok=status["ok"], failed=status["failed"], pending=status["pending"],
         computed=counts["computed"], reused=len(finished), wall_time_s=time.monotonic() - t_start,
         compute_time_s=compute_s, results_json=json_path, results_csv=csv_path, plots=tuple(plots),
-        plot_note=note, interrupted=interrupted, workers=used,
+        plot_note=note, interrupted=interrupted, workers=used, members=plan.ensemble, trend=tuple(trend),
     )
     if interrupted:
         if progress is not None:

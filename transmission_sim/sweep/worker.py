@@ -1,8 +1,10 @@
 """The work of one sweep point, run in a worker process (process pool or Dask worker).
 
 :func:`run_point` = ``load_scenario(scenario, overrides)`` -> ``simulate(scenario, bag_dir)`` ->
-``indices_from_bag(bag_dir)`` (skip = the point's ``indices.skip_s``) -> :func:`metrics_of`, and
-with the ``clunk`` metrics ``clunk_from_bag(bag_dir, the point's model)`` -> :func:`clunk_metrics_of`.
+``indices_from_bag(bag_dir)`` (skip = the point's ``indices.skip_s``) -> :func:`metrics_of`, with
+the ``indices`` metrics every index (:func:`~transmission_sim.analysis.ensemble.index_metrics`, a
+superset of :func:`metrics_of` under the same keys), and with the ``clunk`` metrics
+``clunk_from_bag(bag_dir, the point's model)`` -> :func:`clunk_metrics_of`.
 It never raises for a bad point: it returns ``{"status": "failed", "error": "<Type>: <message>"}``
 and the sweep goes on. A run cut short by Ctrl-C inside the worker returns
 ``{"status": "interrupted"}``, which the sweep does not record (the point stays pending).
@@ -52,16 +54,12 @@ def metrics_of(table: Any) -> dict[str, Any]:
     """Sweep metrics of an :class:`~transmission_sim.analysis.IndexTable` (NaN -> None).
 
     Keys: ``overall_rattle_index_sqrt_w``, ``total_power_loss_w``, then per mesh (model order)
-    ``<mesh>.<field>`` for each of :data:`METRIC_FIELDS`.
+    ``<mesh>.<field>`` for each of :data:`METRIC_FIELDS`
+    (:func:`~transmission_sim.analysis.ensemble.index_metrics` with these fields).
     """
-    out: dict[str, Any] = {
-        "overall_rattle_index_sqrt_w": _finite(float(table.overall_rattle_index)),
-        "total_power_loss_w": _finite(float(table.total_power_loss_w)),
-    }
-    for m in table.meshes:
-        for f in METRIC_FIELDS:
-            out[f"{m.name}.{f}"] = _finite(getattr(m, f))
-    return out
+    from transmission_sim.analysis.ensemble import index_metrics
+
+    return index_metrics(table, METRIC_FIELDS)
 
 
 def clunk_metrics_of(table: Any) -> dict[str, Any]:
@@ -93,7 +91,7 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
         scenario_path: Scenario YAML (absolute, so the worker's cwd does not matter).
         overrides: The point's dotted-path overrides.
         bag_dir: Bag directory of the point; a leftover of an interrupted run is removed first.
-        metrics: ``rattle`` and/or ``clunk`` (``SweepPlan.metrics``).
+        metrics: ``rattle``, ``indices`` and/or ``clunk`` (``SweepPlan.metrics``).
 
     Returns:
         ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "cpu_time_s": s, "worker": "host:pid"}`` or
@@ -118,8 +116,14 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
         if summary.interrupted:
             return {"status": "interrupted", "wall_time_s": time.monotonic() - t0, **info}
         values: dict[str, Any] = {}
-        if "rattle" in metrics:
-            values.update(metrics_of(indices_from_bag(bag)))
+        if "rattle" in metrics or "indices" in metrics:
+            table = indices_from_bag(bag)
+            if "rattle" in metrics:
+                values.update(metrics_of(table))
+            if "indices" in metrics:
+                from transmission_sim.analysis.ensemble import index_metrics
+
+                values.update(index_metrics(table))
         if "clunk" in metrics:
             from transmission_sim.analysis.clunk import clunk_from_bag
 
