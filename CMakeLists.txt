@@ -24,10 +24,10 @@ ament_python_install_package(${PROJECT_NAME})
 set(_entry_points driveline_integrator engine_excitation housing_estimator recorder tcu_controller tcu_replay)  # setup.py NODES
 foreach(_node ${_entry_points})
   file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_node}"
-    "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.nodes.${_node} import main\nsys.exit(main())\n")
+    "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.nodes.${_node} import main\nif __name__ == \"__main__\":\n    sys.exit(main())\n")
 endforeach()
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/scripts/transmission-sim"
-  "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.cli import main\nsys.exit(main())\n")
+  "#!${Python3_EXECUTABLE}\nimport sys\nfrom transmission_sim.cli import main\nif __name__ == \"__main__\":  # the sweep's spawned workers import this file as __mp_main__\n    sys.exit(main())\n")
 foreach(_script ${_entry_points} transmission-sim)
   # executable where they are written: a --symlink-install links to them rather than copying
   file(CHMOD "${CMAKE_CURRENT_BINARY_DIR}/scripts/${_script}" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
