@@ -29,7 +29,8 @@ conditions at 950 rpm, Table 4's overdrive row and Table 5's impact conditions (
 
 Usage:
     python tools/fit_mt_vehicle.py              # print the derived values and the modes
-    python tools/fit_mt_vehicle.py --calibrate  # re-run the calibration of A_x (about a minute)
+    python tools/fit_mt_vehicle.py --calibrate  # re-run both calibrations (about 15 s)
+    python tools/fit_mt_vehicle.py --compare    # the 950 rpm point with and without the driveline
     python tools/fit_mt_vehicle.py --write      # write the model, the scenarios and the study
 """
 from __future__ import annotations
@@ -334,6 +335,7 @@ def study_text() -> str:
         "  and relative accelerations per mesh (predictions; nothing here was calibrated).\n"
         "scenario: ../scenarios/mt_rattle_3rd_vehicle_950rpm.yaml\n"
         "mode: grid\n"
+        "ensemble: 5                  # perturbed members per point (docs/reports_and_sweeps.md); this point is periodic, not chaotic\n"
         "duration_s: 3.0\n"
         "set:\n"
         "  indices.skip_s: 1.0\n"
@@ -370,30 +372,83 @@ def drive_stage_modes_hz(stage2: float = STAGE2_STIFFNESS) -> list[float]:
         return [float(f) for f in modal_analysis(load_model(p)).frequencies_hz]
 
 
-def od_ptp_m_s2(a_x: float, rpm: float = CALIBRATION_RPM) -> tuple[float, str]:
-    """(peak-to-peak relative acceleration of the overdrive pair (m/s^2), its impact condition) of a
-    steady run at ``rpm`` with gas part ``a_x``: offline, nothing written."""
+def steady_indices(model_text: str, scenario_text: str, overrides: dict | None = None) -> dict[str, tuple[float, str]]:
+    """{mesh: (peak-to-peak relative acceleration (m/s^2), impact condition)} of a run of the scenario
+    text (its ``model:`` line must read ``m.yaml``) with the model text: offline, nothing kept,
+    ``CALIBRATION_DURATION_S`` long, the first ``CALIBRATION_SKIP_S`` skipped."""
     import tempfile
 
     from transmission_sim.analysis.indices import classify_impacts, peak_to_peak
     from transmission_sim.model import build_simulator, compile_scenario, load_scenario
 
     with tempfile.TemporaryDirectory() as tmp:
-        (Path(tmp) / "m.yaml").write_text(model_yaml(a_x=a_x))
-        text = scenario_texts()[f"mt_rattle_3rd_vehicle_{rpm:.0f}rpm"].replace("../models/mt_3rd_vehicle.yaml", "m.yaml")
-        (Path(tmp) / "s.yaml").write_text(text.replace("frf: ../frf/synthetic_mt_housing.yaml", "frf: null"))
-        scn = load_scenario(Path(tmp) / "s.yaml", overrides={"run.duration_s": CALIBRATION_DURATION_S})
+        (Path(tmp) / "m.yaml").write_text(model_text)
+        (Path(tmp) / "s.yaml").write_text(scenario_text.replace("frf: ../frf/synthetic_mt_housing.yaml", "frf: null"))
+        scn = load_scenario(Path(tmp) / "s.yaml", overrides={"run.duration_s": CALIBRATION_DURATION_S, **(overrides or {})})
     cm = compile_scenario(scn)
     sim = build_simulator(scn, cm)
-    j = list(cm.mesh_names).index("gear_unloaded")
-    x_b = next(c.half_backlash_m for c in scn.model.couplings if c.name == "gear_unloaded")
     acc, disp = [], []
     for k in range(scn.run.n_steps):
         out = sim.step(scn.engine_input(k, k * scn.run.exchange_step_s), scn.tcu_input(k, 0.0))
         if out.time_s > CALIBRATION_SKIP_S:
-            acc.append(out.mesh_acceleration_m_s2[:, j])
-            disp.append(out.mesh_displacement_m[:, j])
-    return peak_to_peak(np.concatenate(acc)), classify_impacts(np.concatenate(disp), x_b).condition
+            acc.append(out.mesh_acceleration_m_s2)
+            disp.append(out.mesh_displacement_m)
+    a, d = np.concatenate(acc), np.concatenate(disp)
+    x_b = {c.name: c.half_backlash_m for c in scn.model.couplings if c.TYPE == "gear_mesh"}
+    return {n: (peak_to_peak(a[:, j]), classify_impacts(d[:, j], x_b[n]).condition) for j, n in enumerate(cm.mesh_names)}
+
+
+def _vehicle_scenario(rpm: float) -> str:
+    return scenario_texts()[f"mt_rattle_3rd_vehicle_{rpm:.0f}rpm"].replace("../models/mt_3rd_vehicle.yaml", "m.yaml")
+
+
+def od_ptp_m_s2(a_x: float, rpm: float = CALIBRATION_RPM) -> tuple[float, str]:
+    """(p-p relative acceleration of the overdrive pair (m/s^2), its impact condition) of the steady
+    run at ``rpm`` with gas part ``a_x``."""
+    return steady_indices(model_yaml(a_x=a_x), _vehicle_scenario(rpm))["gear_unloaded"]
+
+
+def without_driveline() -> tuple[str, float]:
+    """(model text, output load (N m)) of the vehicle model with the driveline removed: the six
+    gearbox bodies, their couplings and the firing torque, and the road load of the 950 rpm point
+    carried by the output shaft directly (the power balance at the rigid speeds)."""
+    import yaml
+
+    m = yaml.safe_load(model_yaml())
+    gearbox = {b["name"] for b in yaml.safe_load(GEARBOX_PATH.read_text())["bodies"]}
+    m["bodies"] = [b for b in m["bodies"] if b["name"] in gearbox]
+    m["couplings"] = [c for c in m["couplings"]
+                      if {c.get("body", c.get("body_a")), c.get("body_b", "ground")} <= gearbox | {"ground"}]
+    m["couplings"].append({"type": "load_torque", "name": "road_load", "body": "output", "torque_nm": 0.0})
+    text = yaml.safe_dump(m, sort_keys=False)
+    import tempfile
+
+    from transmission_sim.model import compile_model, load_model
+    from transmission_sim.model.initial import mean_torques
+    from transmission_sim.model.kinematics import rigid_ratios
+
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "m.yaml").write_text(text)
+        model = load_model(Path(tmp) / "m.yaml")
+    cm = compile_model(model)
+    r, _ = rigid_ratios(model, "flywheel")
+    w = r * CALIBRATION_RPM * RPM
+    load = float(np.dot(mean_torques(cm, "flywheel", ENGINE_TORQUE_NM, w), w) / w[cm.body_index("output")])
+    return text, load
+
+
+def compare() -> str:
+    """The 950 rpm point with the driveline, without it, and the shipped reduced model."""
+    rows = [("vehicle model (mt_rattle_3rd_vehicle_950rpm)", steady_indices(model_yaml(), _vehicle_scenario(CALIBRATION_RPM)))]
+    text, load = without_driveline()
+    rows.append((f"driveline removed, {load:.1f} N m on the output",
+                 steady_indices(text, _vehicle_scenario(CALIBRATION_RPM), {"model.couplings.road_load.torque_nm": load})))
+    reduced = (SCENARIO_DIR / "mt_rattle_3rd_overdrive.yaml").read_text().replace("../models/mt_3rd_overdrive.yaml", "m.yaml")
+    rows.append(("reduced model (mt_rattle_3rd_overdrive)", steady_indices(GEARBOX_PATH.read_text(), reduced)))
+    lines = ["p-p relative acceleration (m/s^2) and impact condition at 950 rpm:"]
+    for label, res in rows:
+        lines.append(f"  {label}: " + ", ".join(f"{n} {v[0]:.4g} {v[1]}" for n, v in res.items()))
+    return "\n".join(lines)
 
 
 def calibrate_stage2() -> float:
@@ -436,12 +491,15 @@ def report() -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--write", action="store_true", help="write the model, the scenarios and the study")
-    ap.add_argument("--calibrate", action="store_true", help="re-run the bisection of A_x")
+    ap.add_argument("--calibrate", action="store_true", help="re-run both calibrations")
+    ap.add_argument("--compare", action="store_true", help="the 950 rpm point with and without the driveline")
     args = ap.parse_args(argv)
     print(report())
     if args.calibrate:
         print(f"calibrated k_c2 = {calibrate_stage2():.1f} N m/rad (clutch mode {CLUTCH_MODE_TARGET_HZ:.1f} Hz)")
         print(f"calibrated A_x = {calibrate():.3f} N m per unit throttle")
+    if args.compare:
+        print(compare())
     if args.write:
         for p in write_all():
             print(f"wrote {p.relative_to(REPO)}", file=sys.stderr)

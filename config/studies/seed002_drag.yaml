@@ -5,11 +5,15 @@
 # The range spans the rattle threshold: the drag holds the wheel on its drive flank once
 # T_d > I_5 * alpha_wheel (0.2 N m at A = 150: scale ~3.0; shipped drag 0.067 N m at scale 1).
 #   tools/ros_env.sh transmission-sim sweep --study config/studies/seed002_drag.yaml --out /tmp/seed002_drag
+# ensemble: 10 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate (the runner prints a trend line per pair).
 name: seed002_drag
 description: >-
   Seed 002, 1st gear bench, A = 150 rad/s^2: rattle index and power loss over the drag-torque scale of the 5th idle wheel (0.25-8 x, across the threshold T_d = I_5 alpha_wheel at ~3.0 x).
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
+ensemble: 10
 duration_s: 1.5
 set:
   indices.skip_s: 0.5

@@ -2,11 +2,15 @@
 # 6 x 6 map of the 5th pair's rattle index and power loss over the 5th idle wheel inertia (0.5-2 x of 1.2e-3 kg m^2, A = 150 rad/s^2) and half backlash
 # (10-200 um, log). 1.5 s runs, indices after 0.5 s (as seed002_viscosity_x_backlash.yaml). 36 points.
 #   tools/ros_env.sh transmission-sim sweep --study config/studies/seed002_idle_inertia_x_backlash.yaml --out /tmp/seed002_idle_inertia_x_backlash
+# ensemble: 5 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate; 5 members keep the grid affordable.
 name: seed002_idle_inertia_x_backlash
 description: >-
   Seed 002, 1st gear bench: 6 x 6 map of the 5th pair's rattle index and power loss over the 5th idle wheel inertia (0.5-2 x of 1.2e-3 kg m^2, A = 150 rad/s^2) and half backlash (10-200 um, log), 002 Figure 21.
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
+ensemble: 5
 duration_s: 1.5
 set:
   indices.skip_s: 0.5

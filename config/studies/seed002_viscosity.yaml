@@ -3,11 +3,15 @@
 # the dyno), 1.5 s runs, indices after 0.5 s (the idle meshes settle
 # within ~0.2 s of the undeflected start; 1 s = 50 cycles analysed, +-10 % chaotic scatter). 6 points.
 #   tools/ros_env.sh transmission-sim sweep --study config/studies/seed002_viscosity.yaml --out /tmp/seed002_viscosity
+# ensemble: 10 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate (the runner prints a trend line per pair).
 name: seed002_viscosity
 description: >-
   Seed 002, 1st gear bench, A = 150 rad/s^2: rattle index and power loss of the 5th pair over the oil dynamic viscosity (oil film + idle drags), 5-80 mPa s.
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
+ensemble: 10
 duration_s: 1.5
 set:
   indices.skip_s: 0.5

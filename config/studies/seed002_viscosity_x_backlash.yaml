@@ -3,11 +3,15 @@
 # the dyno), 1.5 s runs, indices after 0.5 s (the idle meshes settle
 # within ~0.2 s of the undeflected start; 1 s = 50 cycles analysed, +-10 % chaotic scatter). 64 points.
 #   tools/ros_env.sh transmission-sim sweep --study config/studies/seed002_viscosity_x_backlash.yaml --out /tmp/seed002_viscosity_x_backlash
+# ensemble: 5 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate; 5 members keep the grid affordable.
 name: seed002_viscosity_x_backlash
 description: >-
   Seed 002, 1st gear bench, A = 150 rad/s^2: 8 x 8 map of the 5th pair's rattle index and power loss over oil viscosity (5-80 mPa s, log) and half backlash (10-200 um, log).
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
+ensemble: 5
 duration_s: 1.5
 set:
   indices.skip_s: 0.5

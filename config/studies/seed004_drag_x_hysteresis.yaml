@@ -5,12 +5,16 @@
 # shipped model has H1 = 2, H2 = 4 N m, docs/seed_004_fit.md).
 # 6 x 5 = 30 points of 1.5 s (indices after 1 s): well under a minute on 2 cores.
 #   transmission-sim sweep --study config/studies/seed004_drag_x_hysteresis.yaml --out /tmp/drag_hyst
+# ensemble: 5 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate; 5 members keep the grid affordable.
 name: seed004_drag_x_hysteresis
 description: >-
   Seed 004, 3rd engaged, OD unloaded, 950 rpm: rattle index and power loss over the T_D4 drag
   coefficient c_4 and the clutch-damper hysteresis.
 scenario: ../scenarios/mt_rattle_3rd_overdrive.yaml
 mode: grid
+ensemble: 5
 duration_s: 1.5
 set:
   indices.skip_s: 1.0

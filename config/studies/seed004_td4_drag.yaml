@@ -9,12 +9,16 @@
 # 2 cores. For Table 5 numbers use the scenarios' own 3 s runs.
 #   transmission-sim sweep --study config/studies/seed004_td4_drag.yaml --out /tmp/td4
 # percent of baseline: 100, 150, 200, 220, 300, 400, 500, 600, 700, 800, 900, 1000
+# ensemble: 10 perturbed members per point (engine mean torque x (1 + k 1e-9), docs/reports_and_sweeps.md):
+# rattle is chaotic, so each point reports a mean and a 95 % interval, and a trend is read only
+# where the intervals of neighbouring points separate (the runner prints a trend line per pair).
 name: seed004_td4_drag
 description: >-
   Seed 004, 3rd engaged, OD unloaded, 950 rpm: rattle index, impacts, relative acceleration and
   power loss per mesh against the T_D4 drag coefficient c_4 (100-1000 % of baseline).
 scenario: ../scenarios/mt_rattle_3rd_overdrive.yaml
 mode: grid
+ensemble: 10
 duration_s: 1.5
 set:
   indices.skip_s: 1.0

@@ -9,6 +9,7 @@ description: >-
   and relative accelerations per mesh (predictions; nothing here was calibrated).
 scenario: ../scenarios/mt_rattle_3rd_vehicle_950rpm.yaml
 mode: grid
+ensemble: 5                  # perturbed members per point (docs/reports_and_sweeps.md); this point is periodic, not chaotic
 duration_s: 3.0
 set:
   indices.skip_s: 1.0

@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from transmission_sim.analysis.ensemble import metric_stats
-from transmission_sim.sweep import SweepError, SweepPlan, axes_from_cli, run_sweep
+from transmission_sim.sweep import SweepError, SweepPlan, axes_from_cli, load_study, run_sweep
 from transmission_sim.sweep.ensemble import ensemble_groups, members
 
 from .conftest import ROOT, SCENARIO, TINY
@@ -252,3 +252,16 @@ def test_sweep_cli_ensemble_option():
     assert plan.ensemble == 4
     with pytest.raises(SweepError, match="--ensemble must be >= 2"):
         plan_from_args(_args(str(SCENARIO), "--set", f"{C4}=1,2", "--ensemble", "1", "--out", "x"))
+
+
+def test_shipped_rattle_studies_ask_for_ensembles_and_zero_turns_it_off():
+    from transmission_sim.sweep.command import plan_from_args
+
+    from .test_plan import _args
+
+    studies = Path(__file__).resolve().parents[2] / "config" / "studies"
+    for f in sorted(studies.glob("seed00[24]_*.yaml")):
+        assert load_study(f).ensemble >= 5, f.name  # every rattle study reports intervals
+    td4 = str(studies / "seed004_td4_drag.yaml")
+    assert plan_from_args(_args("--study", td4, "--out", "x")).ensemble == 10
+    assert plan_from_args(_args("--study", td4, "--ensemble", "0", "--out", "x")).ensemble == 0

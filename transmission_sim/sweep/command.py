@@ -59,7 +59,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                                      "window; needs housing.frf), indices (every numeric rattle index)")
     p.add_argument("--ensemble", type=int, metavar="N",
                    help="run every point as N >= 2 members (engine.mean_torque_nm * (1 + k * 1e-9)) and report the "
-                        "mean and 95 %% interval of each metric (default: the study's ensemble, else one run)")
+                        "mean and 95 %% interval of each metric (default: the study's ensemble, else one run; "
+                        "0: one run per point even where the study asks for an ensemble)")
 
 
 def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepPlan:
@@ -112,8 +113,9 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
     if args.seed is not None:
         seed = int(args.seed)
     if args.ensemble is not None:
-        if args.ensemble < 2:
-            raise SweepError(f"--ensemble must be >= 2 members (an interval needs two), got {args.ensemble}")
+        if args.ensemble < 2 and args.ensemble != 0:
+            raise SweepError(f"--ensemble must be >= 2 members (an interval needs two) or 0 (one run per point), "
+                             f"got {args.ensemble}")
         ensemble = args.ensemble
     if not Path(scenario).is_file():
         raise SweepError(f"{scenario}: scenario file does not exist")
