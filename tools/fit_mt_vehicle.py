@@ -336,6 +336,7 @@ def study_text() -> str:
         "scenario: ../scenarios/mt_rattle_3rd_vehicle_950rpm.yaml\n"
         "mode: grid\n"
         "ensemble: 5                  # perturbed members per point (docs/reports_and_sweeps.md); this point is periodic, not chaotic\n"
+        "trend: [gear_unloaded.rattle_index_w, overall_rattle_index_sqrt_w]\n"
         "duration_s: 3.0\n"
         "set:\n"
         "  indices.skip_s: 1.0\n"

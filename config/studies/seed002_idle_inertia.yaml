@@ -12,6 +12,7 @@ description: >-
 scenario: ../scenarios/dct_rattle_1st.yaml
 mode: grid
 ensemble: 10
+trend: [gear_5.rattle_index_w, overall_rattle_index_sqrt_w]
 duration_s: 1.5
 set:
   indices.skip_s: 0.5

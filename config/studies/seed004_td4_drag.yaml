@@ -19,6 +19,7 @@ description: >-
 scenario: ../scenarios/mt_rattle_3rd_overdrive.yaml
 mode: grid
 ensemble: 10
+trend: [gear_unloaded.rattle_index_w, overall_rattle_index_sqrt_w]
 duration_s: 1.5
 set:
   indices.skip_s: 1.0

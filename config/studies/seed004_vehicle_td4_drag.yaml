@@ -10,6 +10,7 @@ description: >-
 scenario: ../scenarios/mt_rattle_3rd_vehicle_950rpm.yaml
 mode: grid
 ensemble: 5                  # perturbed members per point (docs/reports_and_sweeps.md); this point is periodic, not chaotic
+trend: [gear_unloaded.rattle_index_w, overall_rattle_index_sqrt_w]
 duration_s: 3.0
 set:
   indices.skip_s: 1.0

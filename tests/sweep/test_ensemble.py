@@ -265,3 +265,15 @@ def test_shipped_rattle_studies_ask_for_ensembles_and_zero_turns_it_off():
     td4 = str(studies / "seed004_td4_drag.yaml")
     assert plan_from_args(_args("--study", td4, "--out", "x")).ensemble == 10
     assert plan_from_args(_args("--study", td4, "--ensemble", "0", "--out", "x")).ensemble == 0
+
+
+def test_study_names_the_metrics_its_trend_lines_judge(tmp_path):
+    study = tmp_path / "s.yaml"
+    base = {"scenario": str(SCENARIO), "ensemble": 2, "parameters": [{"path": C4, "values": [1.0, 2.0]}]}
+    study.write_text(yaml.safe_dump({**base, "trend": ["gear_unloaded.rattle_index_w"]}))
+    assert load_study(study).trend == ("gear_unloaded.rattle_index_w",)
+    study.write_text(yaml.safe_dump(base))
+    assert load_study(study).trend == ("overall_rattle_index_sqrt_w",)
+    study.write_text(yaml.safe_dump({**base, "trend": "gear_5"}))
+    with pytest.raises(SweepError, match="trend: expected a list of metric names"):
+        load_study(study)

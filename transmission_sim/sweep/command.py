@@ -83,14 +83,14 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         fixed = dict(plan.fixed)
         axes = list(plan.axes)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
-        scenario, name, metrics, ensemble = plan.scenario, plan.name, plan.metrics, plan.ensemble
+        scenario, name, metrics, ensemble, trend = plan.scenario, plan.name, plan.metrics, plan.ensemble, plan.trend
     else:
         if not args.scenario:
             raise SweepError("give a SCENARIO (or --study FILE)")
         scenario, name = Path(args.scenario), ""
         fixed, axes = {}, []
         mode, samples, seed = "grid", 0, None
-        metrics, ensemble = ("rattle",), 0
+        metrics, ensemble, trend = ("rattle",), 0, SweepPlan.trend
     if args.metrics:
         metrics = tuple(m.strip() for m in args.metrics.split(",") if m.strip())
     for a in axes_from_cli(params):
@@ -125,7 +125,7 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         raise SweepError("no parameter to sweep: give a --set PATH=VALUES with more than one value")
     return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
                      mode=mode, samples=samples,  # type: ignore[arg-type]
-                     seed=seed, fixed=fixed, name=name, metrics=metrics, ensemble=ensemble)
+                     seed=seed, fixed=fixed, name=name, metrics=metrics, ensemble=ensemble, trend=trend)
 
 
 def run(args: argparse.Namespace) -> int:

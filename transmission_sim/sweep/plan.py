@@ -33,6 +33,7 @@ Study file (YAML; ``scenario`` relative to the study file)::
     metrics: [rattle]           # optional: rattle (default) and/or clunk (000 per shift window)
                                 #   and/or indices (every numeric index of the IndexTable)
     ensemble: 16                # optional: N perturbed members per point, mean and 95 % interval
+    trend: [gear_5.rattle_index_w]   # optional: metrics the ensemble trend lines judge (default: the overall RI)
     set: {indices.skip_s: 1.0}  # optional fixed overrides
     parameters:
       - path: model.couplings.drag_unloaded.coefficient_nms_rad
@@ -146,6 +147,8 @@ class SweepPlan:
         ensemble: Members per point (>= 2), 0 = one run per point.
         ensemble_eps: Relative torque step between members (> 0).
         ensemble_first: k of the first member (>= 0; another value draws other members).
+        trend: Metrics whose trend along the first axis an ensemble sweep states (default: the overall
+            rattle index).
     """
 
     scenario: Path
@@ -159,6 +162,7 @@ class SweepPlan:
     ensemble: int = 0
     ensemble_eps: float = ENSEMBLE_EPS
     ensemble_first: int = 0
+    trend: tuple[str, ...] = ("overall_rattle_index_sqrt_w",)
 
     def __post_init__(self) -> None:
         if not self.axes and (not self.ensemble or self.mode == "samples"):  # an ensemble of one grid point needs none
@@ -330,7 +334,7 @@ def load_study(path: Path | str) -> SweepPlan:
     if not isinstance(raw, dict):
         raise SweepError(f"{path}: expected a mapping")
     known = {"name", "description", "scenario", "mode", "samples", "seed", "duration_s", "set", "parameters",
-             "metrics", "ensemble"}
+             "metrics", "ensemble", "trend"}
     unknown = sorted(set(raw) - known)
     if unknown:
         raise SweepError(f"{path}: {unknown[0]}: unknown key (keys: {', '.join(sorted(known))})")
@@ -374,11 +378,14 @@ def load_study(path: Path | str) -> SweepPlan:
     ensemble = raw.get("ensemble", 0)
     if "ensemble" in raw and (isinstance(ensemble, bool) or not isinstance(ensemble, int) or ensemble < 2):
         raise SweepError(f"{path}: ensemble: expected a number of members >= 2, got {ensemble!r}")
+    trend = raw.get("trend", ["overall_rattle_index_sqrt_w"])
+    if not isinstance(trend, list) or not trend or not all(isinstance(t, str) for t in trend):
+        raise SweepError(f"{path}: trend: expected a list of metric names (e.g. gear_5.rattle_index_w), got {trend!r}")
     try:
         return SweepPlan(scenario=scenario, axes=tuple(axes), mode=mode, samples=samples,
                          seed=int(seed) if seed is not None else scenario_seed(scenario, fixed),
                          fixed=fixed, name=str(raw.get("name", path.stem)), metrics=tuple(metrics),
-                         ensemble=ensemble)
+                         ensemble=ensemble, trend=tuple(trend))
     except SweepError as err:
         raise SweepError(f"{path}: {err}") from err
 

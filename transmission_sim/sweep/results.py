@@ -171,7 +171,7 @@ def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path,
     if ensemble:
         from transmission_sim.sweep.ensemble import trend_lines
 
-        doc["trend"] = trend_lines(plan, points, rows)
+        doc["trend"] = [line for key in plan.trend for line in trend_lines(plan, points, rows, key)]
     json_path, csv_path = out / "results.json", out / "results.csv"
     atomic_write_text(json_path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
     param_cols = [a.path for a in plan.axes] + [p for a in plan.axes for p, _ in a.linked]

@@ -370,7 +370,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
     if groups is not None:
         from transmission_sim.sweep.ensemble import trend_lines
 
-        trend = trend_lines(plan, points, rows)
+        trend = [line for key in plan.trend for line in trend_lines(plan, points, rows, key)]
     plots: list[Path] = []
     note = ""
     try:
