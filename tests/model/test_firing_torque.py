@@ -40,7 +40,7 @@ def by_hand(theta, omega, x, a0, ax, aw, q, z, phases):
 def test_law_equals_the_sum_of_sines(theta, omega, x):
     rng = np.random.default_rng(7)
     phases = list(rng.uniform(-math.pi, math.pi, 24))
-    el = element(phase_rad=phases)
+    el = element(phases_rad=phases)
     expected = by_hand(theta, omega, x, 20.0, 80.0, 3.0e-3, 1.3, 3, phases)
     assert el.torque_nm(theta, omega, x) == pytest.approx(expected, rel=1e-12, abs=1e-11)
 
@@ -92,7 +92,8 @@ def test_flywheel_swing_under_one_harmonic():
 @pytest.mark.parametrize("extra, key, words", [
     ({"harmonics": 25}, "harmonics", "at most 24"),
     ({"harmonics": 0}, "harmonics", ">= 1"),
-    ({"phase_rad": [0.1, 0.2]}, "phase_rad", "one phase per harmonic (24), got 2"),
+    ({"phases_rad": [0.1, 0.2]}, "phases_rad", "one phase per harmonic (24), got 2"),
+    ({"phases_rad": [0.0] * 24, "phase_rad": 0.0}, "phases_rad", "not both"),
     ({"firings_per_revolution": 0}, "firings_per_revolution", "> 0"),
     ({"body_b": "a"}, "body_b", "two different bodies"),
 ])

@@ -33,7 +33,7 @@ __all__ = ["UNIT_SUFFIXES", "element_reference", "model_schema", "record_models"
 
 # key suffix -> unit, longest first (the project's naming rule: SI units in field names)
 UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
-    ("_nms_rad", "N m s/rad"), ("_1_m", "1/m"), ("_pa_s", "Pa s"), ("_nm_rad", "N m/rad"), ("_nm_pa", "N m/Pa"), ("_ns_m", "N s/m"), ("_n_m", "N/m"),
+    ("_nms_rad", "N m s/rad"), ("_nm_s2", "N m s^2"), ("_1_m", "1/m"), ("_pa_s", "Pa s"), ("_nm_rad", "N m/rad"), ("_nm_pa", "N m/Pa"), ("_ns_m", "N s/m"), ("_n_m", "N/m"),
     ("_kg_m2", "kg m^2"), ("_m2_s", "m^2/s"), ("_rad_s", "rad/s"), ("_s_rad", "s/rad"), ("_m_s", "m/s"),
     ("_nm", "N m"), ("_rpm", "rpm"), ("_rad", "rad"), ("_hz", "Hz"), ("_pa", "Pa"), ("_kg", "kg"), ("_mm", "mm"),
     ("_m", "m"), ("_s", "s"), ("_n", "N"), ("_w", "W"), ("_k", "K"), ("_c", "degC"),

@@ -29,7 +29,7 @@ trigonometric call in the substep).
 YAML keys: ``name``, ``body_a``, ``body_b`` (default ground), ``firings_per_revolution`` (z > 0),
 ``harmonics`` (n, 1..24), ``amplitude_nm`` (A_0), ``amplitude_per_throttle_nm`` (A_x, default 0),
 ``amplitude_per_speed2_nm_s2`` (A_w, default 0), ``decay_exponent`` (q, default 1),
-``phase_rad`` (one number for every harmonic or a list of n, default pi/2).
+``phase_rad`` (one phase for every harmonic, default pi/2) or ``phases_rad`` (a list of n).
 """
 
 from __future__ import annotations
@@ -82,17 +82,16 @@ class FiringTorque(NlElement):
         n = f.integer("harmonics", ge=1)
         if n > MAX_HARMONICS:
             raise f.error("harmonics", f"at most {MAX_HARMONICS} harmonics (004 eq. 21), got {n}")
-        raw = f.get("phase_rad", 0.5 * math.pi)
-        if isinstance(raw, list):
-            if len(raw) != n:
-                raise f.error("phase_rad", f"expected one phase per harmonic ({n}), got {len(raw)}")
-            phases = []
-            for i, v in enumerate(raw):
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                    raise f.error(f"phase_rad[{i}]", f"expected a finite angle (rad), got {v!r}")
-                phases.append(float(v))
-        else:
-            phases = [f.number("phase_rad", 0.5 * math.pi)] * n
+        raw = f.sequence("phases_rad", [])
+        phase = f.number("phase_rad", 0.5 * math.pi)
+        if raw and "phase_rad" in f.raw:
+            raise f.error("phases_rad", "give phase_rad (one phase for every harmonic) or phases_rad (a list), not both")
+        if raw and len(raw) != n:
+            raise f.error("phases_rad", f"expected one phase per harmonic ({n}), got {len(raw)}")
+        for i, v in enumerate(raw):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise f.error(f"phases_rad[{i}]", f"expected a finite angle (rad), got {v!r}")
+        phases = [float(v) for v in raw] if raw else [phase] * n
         el = cls(
             name=name,
             body_a=body_a,
