@@ -268,7 +268,12 @@ def test_topics_says_when_the_graph_is_still_changing(tmp_path):
     try:
         assert grower.stdout.readline().strip() == "growing"  # up (rclpy imported) and adding publishers
         time.sleep(1.0)
-        r = _cli("topics", "--duration", "0", "--discovery-timeout", "3")
+        # under CI load (the live run's nodes busy on both cores) a fresh inspector may not have
+        # discovered the grower's participant yet: ask again, bounded (the grower runs for 40 s)
+        for _ in range(3):
+            r = _cli("topics", "--duration", "0", "--discovery-timeout", "3")
+            if r.returncode != 0 or "/growing/t" in r.stdout:
+                break
     finally:
         grower.kill()
         grower.wait()
