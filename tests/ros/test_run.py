@@ -43,9 +43,12 @@ def _equal(a, b):
     return a == b
 
 
-# the default (seed 004 rattle) and a shifting driveline (seed 000 DCT: clutches locked and
-# slipping, 2nd gear preselected with cone synchronization and dog engagement inside 0.2 s)
-RUN_SCENARIOS = [SCENARIO, ROOT / "config" / "scenarios" / "dct_upshift_1_to_4.yaml"]
+# seed 004's reduced model, the default (seed 004 in the vehicle: the firing_torque element, whose
+# excitation the kernel evaluates, not the engine node) and a shifting driveline (seed 000 DCT:
+# clutches locked and slipping, 2nd gear preselected with cone synchronization and dog engagement
+# inside 0.2 s)
+RUN_SCENARIOS = [SCENARIO, ROOT / "config" / "scenarios" / "mt_rattle_3rd_vehicle_950rpm.yaml",
+                 ROOT / "config" / "scenarios" / "dct_upshift_1_to_4.yaml"]
 
 
 @pytest.fixture(scope="module", params=RUN_SCENARIOS, ids=lambda p: p.stem)
