@@ -31,7 +31,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import BenchResult, Row, jsonable, loadavg, machine_info, utc_now  # noqa: E402
 
-NAMES = ("kernel", "lsoda", "ros", "realtime", "latency", "startup", "contact", "sweep", "shifting", "housing")
+NAMES = ("kernel", "lsoda", "ros", "realtime", "latency", "startup", "contact", "sweep", "shifting", "housing",
+         "pipeline")
 
 
 def _runner(name: str, args: argparse.Namespace):
@@ -67,6 +68,10 @@ def _runner(name: str, args: argparse.Namespace):
         import bench_shifting
 
         return lambda: bench_shifting.run(args.quick, args.domain_id)
+    if name == "pipeline":
+        import bench_pipeline
+
+        return lambda: bench_pipeline.run(args.quick, args.domain_id)
     if name == "sweep":
         import bench_sweep
 

@@ -1,0 +1,141 @@
+"""Benchmark ``pipeline``: what the pipeline costs beyond the physics (issue 13), in one run.
+
+For each scenario (the default ``mt_rattle_3rd_vehicle_950rpm``, ``dct_upshift_1_to_4`` and the
+closed-loop ``dct_closed_loop``), back to back on the same machine:
+
+- **kernel**: ``Simulator.step`` over the scenario's own engine and TCU inputs (computed ahead,
+  nothing recorded); also the time inside the compiled ``advance`` alone;
+- **simulate**: the offline ``simulate`` command's loop into a bag (recording on), best of two;
+- **lockstep**: every node in its own process (``launcher.run_nodes``), recording on; the
+  integrator's stepping loop gives the real-time factor.
+
+The shares of ``simulate`` are measured apart with the same inputs (no profiler: cProfile
+inflates Python-call-heavy code several-fold and put the bag writer at twice its real share):
+``Simulator.step``, the housing estimator and the bearing forces, and the bag (message building,
+CDR serialization, MCAP write, zstd) as the rest of the loop.
+
+Floors (issue 13): simulate RTF >= 0.5 x kernel RTF, lockstep RTF >= 0.5 x simulate RTF (goal
+0.7 x), for the default and the DCT upshift; the closed loop is reported.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from common import ROOT, BenchResult, Row
+
+SCENARIOS = (("mt_rattle_3rd_vehicle_950rpm", 3.0), ("dct_upshift_1_to_4", 2.0), ("dct_closed_loop", 1.0))
+FLOOR_SIMULATE_OVER_KERNEL = 0.5
+FLOOR_LOCKSTEP_OVER_SIMULATE = 0.5
+
+
+def _inputs(scn):
+    from transmission_sim.bag.tcu_replay import tcu_schedule
+
+    n, dt = scn.run.n_steps, scn.run.exchange_step_s
+    if scn.tcu.kind == "controller":
+        return [scn.engine_input(k, k * dt) for k in range(n)], None
+    command_at = tcu_schedule(scn)
+    return [scn.engine_input(k, k * dt) for k in range(n)], [command_at(k, k * dt) for k in range(n)]
+
+
+def kernel(scn) -> dict:
+    """Simulator.step wall time over the run, and the compiled advance's share of it."""
+    from transmission_sim.control.loop import closed_loop_tcu
+    from transmission_sim.model import build_simulator, compile_scenario
+    from transmission_sim.model.setup import build_housing
+
+    cm = compile_scenario(scn)
+    sim = build_simulator(scn, cm)
+    engines, commands = _inputs(scn)
+    loop = closed_loop_tcu(scn, cm)
+    advance, inside = sim._advance, [0.0]
+
+    def timed(*args):
+        t = time.perf_counter()
+        r = advance(*args)
+        inside[0] += time.perf_counter() - t
+        return r
+
+    sim._advance = timed
+    outs = []
+    t0 = time.perf_counter()
+    for k in range(scn.run.n_steps):
+        cmd = commands[k] if loop is None else loop.command_at(k, k * scn.run.exchange_step_s)
+        out = sim.step(engines[k], cmd)
+        if loop is not None:
+            loop.observe(out)
+        outs.append(out)
+    step_s = time.perf_counter() - t0
+    housing = build_housing(scn, cm)
+    t0 = time.perf_counter()
+    if housing is not None:
+        from transmission_sim.model.bearings import step_bearing_forces
+
+        for out in outs:
+            forces = step_bearing_forces(housing.bearing_map, cm.coupling_names, out) if housing.bearing_map else None
+            housing.process(out.mesh_force_n, forces)
+    housing_s = time.perf_counter() - t0
+    sim_s = scn.run.n_steps * scn.run.exchange_step_s
+    return {"step_s": step_s, "advance_s": inside[0], "housing_s": housing_s, "sim_time_s": sim_s,
+            "kernel_rtf": sim_s / step_s, "advance_rtf": sim_s / inside[0]}
+
+
+def simulate_rtf(scn, tmp: Path) -> dict:
+    from transmission_sim.simulate import simulate
+
+    walls = []
+    for i in range(2):
+        out = tmp / f"sim{i}"
+        shutil.rmtree(out, ignore_errors=True)
+        walls.append(simulate(scn, out).wall_time_s)
+    wall = min(walls)
+    return {"wall_s": wall, "walls_s": walls, "rtf": scn.run.n_steps * scn.run.exchange_step_s / wall}
+
+
+def lockstep_rtf(path: Path, scn, overrides: dict, tmp: Path, domain_id: int | None) -> dict:
+    from transmission_sim.launcher import run_nodes
+
+    summary = run_nodes(path, scn, overrides, tmp / "ros", domain_id=domain_id)
+    return {"rtf": summary.real_time_factor, "wall_s": summary.wall_time_s}
+
+
+def run(quick: bool, domain_id: int | None = None) -> BenchResult:
+    from transmission_sim.model import load_scenario
+
+    if domain_id is None and os.environ.get("ROS_DOMAIN_ID", "").isdigit():
+        domain_id = int(os.environ["ROS_DOMAIN_ID"])
+    res = BenchResult(data={"scenarios": []})
+    for name, duration in SCENARIOS:
+        duration = min(duration, 1.0) if quick else duration
+        path = ROOT / "config" / "scenarios" / f"{name}.yaml"
+        overrides = {"run.duration_s": duration}
+        scn = load_scenario(path, overrides=overrides)
+        with tempfile.TemporaryDirectory(prefix="tsim_bench_pipeline_") as tmp:
+            k = kernel(scn)
+            s = simulate_rtf(scn, Path(tmp))
+            ls = lockstep_rtf(path, scn, overrides, Path(tmp), domain_id)
+        shares = {"Simulator.step": k["step_s"] / s["wall_s"], "housing + bearing forces": k["housing_s"] / s["wall_s"]}
+        shares["bag and the rest of the loop"] = max(0.0, 1.0 - sum(shares.values()))
+        d = {"scenario": name, "duration_s": duration, "kernel": k, "simulate": s, "lockstep": ls,
+             "simulate_over_kernel": s["rtf"] / k["kernel_rtf"], "lockstep_over_simulate": ls["rtf"] / s["rtf"],
+             "simulate_shares": shares}
+        res.data["scenarios"].append(d)
+        floors = name != "dct_closed_loop"
+        res.rows += [
+            Row(f"pipeline {name}: kernel RTF (Simulator.step)", k["kernel_rtf"], "-"),
+            Row(f"pipeline {name}: simulate RTF (recording)", s["rtf"], "-"),
+            Row(f"pipeline {name}: lockstep RTF (all nodes, recording)", ls["rtf"], "-"),
+            Row(f"pipeline {name}: simulate / kernel", d["simulate_over_kernel"], "-",
+                FLOOR_SIMULATE_OVER_KERNEL if floors else None),
+            Row(f"pipeline {name}: lockstep / simulate", d["lockstep_over_simulate"], "-",
+                FLOOR_LOCKSTEP_OVER_SIMULATE if floors else None),
+        ]
+        res.text += (f"{name} ({duration:g} s): simulate wall {s['wall_s']:.3f} s = "
+                     + ", ".join(f"{key} {100 * v:.0f} %" for key, v in shares.items())
+                     + f"; compiled advance {k['advance_s']:.3f} s of Simulator.step {k['step_s']:.3f} s\n")
+    return res
