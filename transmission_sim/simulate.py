@@ -14,7 +14,9 @@ Every message is written with its stamp as log time into a rosbag2 MCAP bag thro
 ``bag.BagWriter``: the time its values refer to (t_k for the inputs of step k and the batches
 that start at t_k, t_(k+1) for the state at the end of step k and /clock), so
 ``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
-against this one value by value. Ctrl-C finalizes the bag with the steps done so far.
+against this one value by value. Ctrl-C finalizes the bag with the steps done so far. The messages
+are built and written by one background thread (``bag.background``), in order, while the next
+step integrates with the GIL released.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from typing import Any
 
 from transmission_sim.analysis.series import EXCLUDE_KEY, SKIP_KEY
 from transmission_sim.bag import TOPICS, BagWriter, builders
+from transmission_sim.bag.background import BackgroundWriter
 from transmission_sim.bag.run_end import COMPLETE, run_end_data
 from transmission_sim.bag.tcu_replay import tcu_schedule
 from transmission_sim.control import closed_loop_tcu
@@ -103,6 +106,23 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
         for key, value in run_metadata(scenario, overrides).items():
             writer.set_custom_data(key, value)
         end = COMPLETE
+        bg = BackgroundWriter(writer)  # builds and writes the messages while the next step integrates
+        raised = False  # the loop itself raised (that error propagates, not a later one of the thread)
+        housing_names = tuple(housing.estimator.output_names) if housing is not None else ()
+
+        def _downstream_messages(k: int, t_ns: int, out_k: Any) -> list[tuple[str, int, Any]]:
+            """Bearing forces (driveline_integrator node) and housing acceleration (housing_estimator)."""
+            msgs, forces = [], None
+            if bmap is not None:
+                forces = step_bearing_forces(bmap, model.coupling_names, out_k)
+                msgs.append(("/driveline/bearing_forces", t_ns, builders.bearing_forces_msg(
+                    k, t_ns, out_k.sample_period_s, forces.shape[0], bmap.bearing_names, forces)))
+            if housing is not None:
+                acc = housing.process(out_k.mesh_force_n, forces)
+                msgs.append(("/housing/acceleration", t_ns, builders.housing_acceleration_msg(
+                    k, t_ns, sample_period_s, acc.shape[0], housing_names, acc, housing.frf.name)))
+            return msgs
+
         try:
             for k in range(n_steps):
                 t_ns = k * step_ns
@@ -111,31 +131,23 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                 cmd = command_at(k, t_s)
                 out_k = sim.step(ex, cmd)  # first: a step that fails leaves no message of it in the bag
                 end_ns = t_ns + step_ns  # the state's values are those at the end of the step
-                writer.write_message("/engine/excitation", t_ns, builders.engine_excitation_msg(
-                    k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad))
-                writer.write_message("/tcu/command", t_ns, builders.tcu_command_msg(
-                    k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
-                    dict(zip(cmd.clutch_names, cmd.clutch_capacity_nm.tolist())),
-                    dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist()))))
+                bg.submit(k, "/engine/excitation", t_ns, builders.engine_excitation_msg,
+                          k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad)
+                bg.submit(k, "/tcu/command", t_ns, builders.tcu_command_msg,
+                          k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
+                          dict(zip(cmd.clutch_names, cmd.clutch_capacity_nm.tolist())),
+                          dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist())))
                 if loop is not None:
                     loop.observe(out_k)
-                writer.write_message("/driveline/state", end_ns, builders.driveline_state_msg(
-                    k, end_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
-                    model.coupling_names, out_k.coupling_torque_nm, out_k.coupling_loss_power_w,
-                    model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
-                    out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
-                    out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n))
-                writer.write_message("/clock", end_ns, builders.clock_msg(end_ns))  # the newest state's time
-                forces = None
-                if bmap is not None:
-                    forces = step_bearing_forces(bmap, model.coupling_names, out_k)
-                    writer.write_message("/driveline/bearing_forces", t_ns, builders.bearing_forces_msg(
-                        k, t_ns, out_k.sample_period_s, forces.shape[0], bmap.bearing_names, forces))
-                if housing is not None:
-                    acc = housing.process(out_k.mesh_force_n, forces)
-                    writer.write_message("/housing/acceleration", t_ns, builders.housing_acceleration_msg(
-                        k, t_ns, sample_period_s, acc.shape[0], tuple(housing.estimator.output_names), acc,
-                        housing.frf.name))
+                bg.submit(k, "/driveline/state", end_ns, builders.driveline_state_msg,
+                          k, end_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
+                          model.coupling_names, out_k.coupling_torque_nm, out_k.coupling_loss_power_w,
+                          model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
+                          out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
+                          out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n)
+                bg.submit(k, "/clock", end_ns, builders.clock_msg, end_ns)  # the newest state's time
+                if bmap is not None or housing is not None:  # in the writer thread too: in order, after the state
+                    bg.submit_many(k, _downstream_messages, k, t_ns, out_k)
                 done = k + 1
                 if progress is not None:
                     progress(done, n_steps)
@@ -143,10 +155,21 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
             interrupted = True
             end = "interrupted (SIGINT)"
         except BaseException as err:  # the bag keeps the steps before the failure and says so
+            raised = True
+            done = done if bg.failed_step is None else min(done, bg.failed_step)  # a message of that step failed
             end = f"failed at step {done}: " + " ".join(str(err).split())
             raise
         finally:
+            late: BaseException | None = None
+            try:
+                bg.close()  # everything submitted is written before the run's end is recorded
+            except BaseException as err:  # a message of the last steps failed in the writer thread
+                late = err
+                done = min(done, bg.failed_step if bg.failed_step is not None else done)
+                end = f"failed at step {done}: " + " ".join(str(err).split())
             for key, value in run_end_data(end, done, n_steps).items():
                 writer.set_custom_data(key, value)
+            if late is not None and not raised and not interrupted:
+                raise late
     wall = time.monotonic() - t0
     return SimulateSummary(done, done * step_ns / NS_PER_S, wall, Path(out), interrupted)

@@ -971,7 +971,7 @@ _advance_fast = _advance_of(_stages_fast)
 _advance_full = _advance_of(_stages_full)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, nogil=True)  # the GIL is free while a step integrates (simulate's writer thread)
 def advance_fast(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
                  out_force, ev_count):
     """One exchange step on ``_rhs_fast`` (the ``advance`` of :func:`_advance_of`, documented there)."""
@@ -979,7 +979,7 @@ def advance_fast(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc,
                          out_force, ev_count)  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, nogil=True)  # the GIL is free while a step integrates (simulate's writer thread)
 def advance_full(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
                  out_force, ev_count):
     """One exchange step on ``_rhs_full`` (the ``advance`` of :func:`_advance_of`, documented there)."""
@@ -987,7 +987,7 @@ def advance_full(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc,
                          out_force, ev_count)  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, nogil=True)  # the GIL is free while a step integrates (simulate's writer thread)
 def advance_plain(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
                   out_force, ev_count):  # noqa: ARG001 - the signature of advance_fast
     """:func:`advance_fast` of a driveline whose every element is smoothed (no mode can switch):
