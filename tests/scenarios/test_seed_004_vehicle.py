@@ -117,3 +117,25 @@ def test_overdrive_pair_rattles_at_950_rpm():
     imp = classify_impacts(disp, x_b)
     assert imp.condition in ("single-sided", "double-sided")
     assert imp.impact_count >= 47  # at least one impact per firing period (47.5 Hz) over the second analysed
+
+
+def test_run_up_rattles_at_950_rpm_and_not_at_850(tmp_path):
+    """Table 2 as the vehicle was measured: a 3rd-gear run-up, 'no rattle' at 850 rpm, 'severe
+    rattle' at 950 rpm. The model's overdrive pair, order tracked in windows of 4 engine cycles,
+    must impact in a window around 950 rpm; 850 rpm is reported as the model's prediction (in
+    contact: docs/seed_004_fit.md), and checked here so that a change to it is seen."""
+    from transmission_sim.analysis.order_tracking import order_track_from_bag
+    from transmission_sim.simulate import simulate
+
+    scn = load_scenario(SCENARIOS / "mt_runup_3rd_vehicle.yaml", overrides={"run.duration_s": 4.8})
+    simulate(scn, tmp_path / "bag")
+    table = order_track_from_bag(tmp_path / "bag")
+    od = [m.name for m in table.windows[0].meshes].index("gear_unloaded")
+
+    def condition_near(rpm: float) -> str:
+        w = min(table.windows, key=lambda w: abs(w.engine_speed_mean_rpm - rpm))
+        assert abs(w.engine_speed_mean_rpm - rpm) < 20.0, (rpm, w.engine_speed_mean_rpm)
+        return w.meshes[od].impact_condition
+
+    assert condition_near(950.0) in ("single-sided", "double-sided")
+    assert condition_near(850.0) == "none"
