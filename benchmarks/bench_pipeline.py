@@ -11,8 +11,11 @@ closed-loop ``dct_closed_loop``), back to back on the same machine:
 
 The shares of ``simulate`` are measured apart with the same inputs (no profiler: cProfile
 inflates Python-call-heavy code several-fold and put the bag writer at twice its real share):
-``Simulator.step``, the housing estimator and the bearing forces, and the bag (message building,
-CDR serialization, MCAP write, zstd) as the rest of the loop.
+``Simulator.step``, the housing estimator and the bearing forces, each as its own time over the
+``simulate`` wall time, and the rest of that wall time (the bag: message building, CDR
+serialization, MCAP write, zstd). ``simulate`` runs the housing estimator and the bag in a writer
+thread that overlaps the integration (``bag.background``), so the shares are of work, not of a
+sequence, and the rest is what the overlap did not hide (never below 0).
 
 Floors (issue 13): simulate RTF >= 0.5 x kernel RTF, lockstep RTF >= 0.5 x simulate RTF (goal
 0.7 x), for the default and the DCT upshift; the closed loop is reported.

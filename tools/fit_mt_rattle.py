@@ -143,9 +143,9 @@ SIGN_FREE_ENTRIES = ((3, 4),)
 SIGNIFICANT = 0.1
 RANK_TIE = 0.03
 
-def base_radius_m(teeth: int) -> float:
-    """Base-circle radius (m) of a gear with `teeth` teeth at MODULE_M / PRESSURE_ANGLE_RAD."""
-    return 0.5 * MODULE_M * teeth * math.cos(PRESSURE_ANGLE_RAD)
+def base_radius_m(teeth: int, module_m: float = MODULE_M) -> float:
+    """Base-circle radius (m) of a gear with `teeth` teeth at `module_m` / PRESSURE_ANGLE_RAD."""
+    return 0.5 * module_m * teeth * math.cos(PRESSURE_ANGLE_RAD)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -36,6 +36,7 @@ Usage:
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import sys
 from pathlib import Path
@@ -46,7 +47,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tools"))
 
-from fit_mt_rattle import yfloat  # noqa: E402 - the same YAML float form as the 6-DOF files
+from fit_mt_rattle import base_radius_m, yfloat  # noqa: E402 - the 6-DOF files' gear geometry and YAML float form
 
 GEARBOX_PATH = REPO / "config" / "models" / "mt_3rd_overdrive.yaml"
 MODEL_PATH = REPO / "config" / "models" / "mt_3rd_vehicle.yaml"
@@ -64,7 +65,7 @@ ROLLING_RESISTANCE = 0.012
 DRAG_AREA_M2 = 0.45 * 3.2           # C_d * A
 AIR_DENSITY = 1.2
 AXLE_TEETH = (11, 41)               # hypoid pinion / ring: 3.727
-AXLE_MODULE_M = 4.5e-3              # spur stand-in for the hypoid set: base radius = m z cos(20 deg) / 2
+AXLE_MODULE_M = 4.5e-3              # spur stand-in for the hypoid set: base radius = m z cos(20 deg) / 2 (fit_mt_rattle)
 AXLE_MESH_STIFFNESS = 6.0e8         # N/m
 AXLE_HALF_BACKLASH_M = 1.0e-4
 PROPSHAFT_STIFFNESS = 2.0e4         # N m/rad: steel tube 76 x 2 mm, 1.3 m (GJ/L 3.9e4) in series with U-joints and pinion
@@ -108,18 +109,36 @@ def throttle() -> float:
     return ENGINE_TORQUE_NM / ENGINE_MAX_TORQUE_NM
 
 
-def axle_base_radius_m(teeth: int) -> float:
-    return AXLE_MODULE_M * teeth * math.cos(math.radians(20.0)) / 2.0
-
-
+@functools.cache
 def overall_ratio() -> float:
     """Engine speed / wheel speed in 3rd gear (gearbox ratios from the gearbox model's base radii)."""
     from transmission_sim.model import load_model
     from transmission_sim.model.kinematics import rigid_ratios
 
-    r, _ = rigid_ratios(load_model(GEARBOX_PATH), "flywheel")
-    out = list(load_model(GEARBOX_PATH).body_names).index("output")
-    return float(1.0 / r[out]) * AXLE_TEETH[1] / AXLE_TEETH[0]
+    gearbox = load_model(GEARBOX_PATH)
+    r, _ = rigid_ratios(gearbox, "flywheel")
+    return float(1.0 / r[list(gearbox.body_names).index("output")]) * AXLE_TEETH[1] / AXLE_TEETH[0]
+
+
+def _model(tree: dict) -> object:
+    """A model description from a parsed model mapping (no file)."""
+    from transmission_sim.model.schema import model_from_dict
+
+    return model_from_dict(tree, file="<tools/fit_mt_vehicle.py>")
+
+
+def balancing_load_nm(model: object, engine_rpm: float, body: str, extra_w: float = 0.0) -> float:
+    """Constant load torque on ``body`` (N m) that holds ``engine_rpm`` steady at the engine torque:
+    the power balance sum_i T_i omega_i = T_L omega_body over the rigid speeds (drags, air drag),
+    less ``extra_w`` (W) of further dissipation."""
+    from transmission_sim.model import compile_model
+    from transmission_sim.model.initial import mean_torques
+    from transmission_sim.model.kinematics import rigid_ratios
+
+    cm = compile_model(model)
+    r, _ = rigid_ratios(model, "flywheel")
+    w = r * engine_rpm * RPM
+    return float((np.dot(mean_torques(cm, "flywheel", ENGINE_TORQUE_NM, w), w) - extra_w) / w[cm.body_index(body)])
 
 
 def wheel_speed_rad_s(engine_rpm: float) -> float:
@@ -190,7 +209,7 @@ def model_yaml(stage2: float = STAGE2_STIFFNESS, a_x: float = AMPLITUDE_PER_THRO
         "  - {type: shaft, name: propshaft, body_a: output, body_b: pinion,\n"
         f"     stiffness_nm_rad: {yfloat(PROPSHAFT_STIFFNESS)}, damping_nms_rad: {yfloat(PROPSHAFT_DAMPING)}}}\n"
         f"  - {{type: gear_mesh, name: final_drive, body_a: pinion, body_b: diff,   # hypoid {zr}/{zp} as a spur pair\n"
-        f"     base_radius_a_m: {yfloat(axle_base_radius_m(zp))}, base_radius_b_m: {yfloat(axle_base_radius_m(zr))}, "
+        f"     base_radius_a_m: {yfloat(base_radius_m(zp, AXLE_MODULE_M))}, base_radius_b_m: {yfloat(base_radius_m(zr, AXLE_MODULE_M))}, "
         f"teeth_a: {zp}, teeth_b: {zr},\n"
         f"     stiffness_n_m: {yfloat(AXLE_MESH_STIFFNESS)}, damping_ratio: 0.05,\n"
         f"     half_backlash_m: {yfloat(AXLE_HALF_BACKLASH_M)}, stiffness_harmonics: [], contact: smoothed, sigma_1_m: 1.0e+10}}\n"
@@ -210,28 +229,22 @@ def model_yaml(stage2: float = STAGE2_STIFFNESS, a_x: float = AMPLITUDE_PER_THRO
     )
 
 
-def steady_load_nm(engine_rpm: float, model_text: str | None = None, c4_scale: float = 1.0) -> float:
+def steady_load_nm(engine_rpm: float, c4_scale: float = 1.0) -> float:
     """Road-load torque at the vehicle (N m, rolling + grade) that holds ``engine_rpm`` steady at the
-    engine torque: the power balance sum_i T_i omega_i = 0 over the rigid speeds (drags, air drag)."""
-    import tempfile
+    engine torque, with c_4 scaled by ``c4_scale`` (:func:`balancing_load_nm`)."""
+    import yaml
 
-    from transmission_sim.model import compile_model, load_model
-    from transmission_sim.model.initial import mean_torques
     from transmission_sim.model.kinematics import rigid_ratios
 
-    text = model_yaml() if model_text is None else model_text
-    with tempfile.TemporaryDirectory() as tmp:
-        p = Path(tmp) / "m.yaml"
-        p.write_text(text.replace(f"torque_nm: {yfloat(rolling_torque_nm())}", "torque_nm: 0.0"))
-        model = load_model(p)
-        cm = compile_model(model)
-        r, _ = rigid_ratios(model, "flywheel")
-        w = r * engine_rpm * RPM
-        t = mean_torques(cm, "flywheel", ENGINE_TORQUE_NM, w)
-        unl, out = cm.body_index("unloaded"), cm.body_index("output")
-        c4 = next(c.coefficient_nms_rad for c in model.couplings if c.name == "drag_unloaded")
-        extra = (c4_scale - 1.0) * c4 * (w[unl] - w[out]) ** 2  # the larger T_D4's extra power
-        return float((np.dot(t, w) - extra) / w[cm.body_index("vehicle")])
+    tree = yaml.safe_load(model_yaml())
+    next(c for c in tree["couplings"] if c["name"] == "road_load")["torque_nm"] = 0.0
+    model = _model(tree)
+    c4 = next(c.coefficient_nms_rad for c in model.couplings if c.name == "drag_unloaded")
+    r, _ = rigid_ratios(model, "flywheel")
+    names = list(model.body_names)
+    dw = (r[names.index("unloaded")] - r[names.index("output")]) * engine_rpm * RPM
+    extra = (c4_scale - 1.0) * c4 * dw**2  # the larger T_D4's extra power
+    return balancing_load_nm(model, engine_rpm, "vehicle", extra)
 
 
 def grade_rad(load_nm: float) -> float:
@@ -362,15 +375,14 @@ def write_all() -> list[Path]:
 
 def drive_stage_modes_hz(stage2: float = STAGE2_STIFFNESS) -> list[float]:
     """Natural frequencies (Hz) of the vehicle model linearised in the clutch's drive stage."""
-    import tempfile
+    import yaml
 
-    from transmission_sim.model import load_model, modal_analysis
+    from transmission_sim.model import modal_analysis
 
-    text = model_yaml(stage2=stage2).replace("stage1_stiffness_nm_rad: 77.82,", f"stage1_stiffness_nm_rad: {yfloat(stage2)},")
-    with tempfile.TemporaryDirectory() as tmp:
-        p = Path(tmp) / "m.yaml"
-        p.write_text(text)
-        return [float(f) for f in modal_analysis(load_model(p)).frequencies_hz]
+    tree = yaml.safe_load(model_yaml(stage2=stage2))
+    clutch = next(c for c in tree["couplings"] if c["name"] == "clutch")
+    clutch["stage1_stiffness_nm_rad"] = stage2  # modal_analysis linearises on stage 1
+    return [float(f) for f in modal_analysis(_model(tree)).frequencies_hz]
 
 
 def steady_indices(model_text: str, scenario_text: str, overrides: dict | None = None) -> dict[str, tuple[float, str]]:
@@ -421,21 +433,8 @@ def without_driveline() -> tuple[str, float]:
     m["couplings"] = [c for c in m["couplings"]
                       if {c.get("body", c.get("body_a")), c.get("body_b", "ground")} <= gearbox | {"ground"}]
     m["couplings"].append({"type": "load_torque", "name": "road_load", "body": "output", "torque_nm": 0.0})
-    text = yaml.safe_dump(m, sort_keys=False)
-    import tempfile
-
-    from transmission_sim.model import compile_model, load_model
-    from transmission_sim.model.initial import mean_torques
-    from transmission_sim.model.kinematics import rigid_ratios
-
-    with tempfile.TemporaryDirectory() as tmp:
-        (Path(tmp) / "m.yaml").write_text(text)
-        model = load_model(Path(tmp) / "m.yaml")
-    cm = compile_model(model)
-    r, _ = rigid_ratios(model, "flywheel")
-    w = r * CALIBRATION_RPM * RPM
-    load = float(np.dot(mean_torques(cm, "flywheel", ENGINE_TORQUE_NM, w), w) / w[cm.body_index("output")])
-    return text, load
+    load = balancing_load_nm(_model(m), CALIBRATION_RPM, "output")
+    return yaml.safe_dump(m, sort_keys=False), load
 
 
 def compare() -> str:
@@ -472,7 +471,10 @@ def calibrate() -> float:
 
 def report() -> str:
     w950 = CALIBRATION_RPM * RPM
-    t_p1 = AMPLITUDE_PER_THROTTLE * throttle() + AMPLITUDE_PER_SPEED2 * w950**2
+    import yaml
+
+    firing = next(c for c in _model(yaml.safe_load(model_yaml())).couplings if c.name == "firing")
+    t_p1 = firing.first_amplitude_nm(w950, throttle())  # the element's own amplitude law
     f = drive_stage_modes_hz()
     lines = [
         f"overall ratio 3rd {overall_ratio():.4f}; wheel speed at 950 rpm {wheel_speed_rad_s(950):.3f} rad/s "

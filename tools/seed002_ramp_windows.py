@@ -29,13 +29,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 
 from transmission_sim.analysis.indices import classify_impacts, overall_rattle_index, rattle_index
+from transmission_sim.analysis.run_scenario import scenario_of_bag
 from transmission_sim.analysis.series import read_mesh_series
 from transmission_sim.bag import BagReader
-from transmission_sim.model import load_scenario
 
 ACTIVE = ("load_torque", "speed_controller")        # sources / sinks, not dissipation
 DRAGS = ("idle_gear_drag", "wet_clutch_drag")
@@ -43,10 +44,10 @@ RANK = {"none": 0, "single-sided": 1, "double-sided": 2}
 
 
 def scenario_of(bag: str):
+    """The scenario the bag was run from (``analysis.run_scenario.scenario_of_bag``)."""
     with BagReader(bag) as r:
         meta = r.custom_data
-    return load_scenario(meta["transmission_sim.scenario_path"],
-                         overrides=json.loads(meta.get("transmission_sim.overrides", "{}")))
+    return scenario_of_bag(Path(bag), meta, "seed002_ramp_windows needs its engine orders")
 
 
 def order_amplitude(t, angle_ref, speed, order):

@@ -49,6 +49,7 @@ def test_default_phase_is_a_cosine_start_and_the_sign_drives_the_crank():
     el = element()
     # theta = 0, phases pi/2: every harmonic at its crest, T_E = T_p1 * sum j^-q
     t1 = 20.0 + 80.0 / 3 + 3.0e-3 * 100.0**2
+    assert el.first_amplitude_nm(100.0, 1 / 3) == pytest.approx(t1, rel=1e-14)
     assert el.torque_nm(0.0, 100.0, 1 / 3) == pytest.approx(t1 * sum(j**-1.3 for j in range(1, 25)), rel=1e-12)
     # nl slot: T = -T_E (tau_a = +T_E drives body_a), loss = T * omega
     p = np.array(el.kernel_row())

@@ -159,8 +159,9 @@ def _columns(rows: Sequence[dict[str, Any]], metrics: Sequence[str],
 
 
 def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path,
-                 groups: Groups | None = None) -> tuple[Path, Path, list[dict[str, Any]]]:
-    """Write ``results.json`` and ``results.csv`` (atomically) and return their paths and rows.
+                 groups: Groups | None = None) -> tuple[Path, Path, list[dict[str, Any]], list[str]]:
+    """Write ``results.json`` and ``results.csv`` (atomically) and return their paths, the rows and
+    the ensemble trend lines of the plan's ``trend`` metrics (``[]`` without an ensemble).
 
     ``groups``: the members of each point of an ensemble plan (:func:`table_rows`)."""
     rows = table_rows(plan, points, out, groups)
@@ -168,10 +169,12 @@ def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path,
     counts = {s: sum(1 for r in rows if r["status"] == s) for s in ("ok", "failed", "pending")}
     doc = {**plan.to_dict(), "metrics": metrics, "counts": counts, "points": rows}
     ensemble = groups is not None
+    trend: list[str] = []
     if ensemble:
         from transmission_sim.sweep.ensemble import trend_lines
 
-        doc["trend"] = [line for key in plan.trend for line in trend_lines(plan, points, rows, key)]
+        trend = [line for key in plan.trend for line in trend_lines(plan, points, rows, key)]
+        doc["trend"] = trend
     json_path, csv_path = out / "results.json", out / "results.csv"
     atomic_write_text(json_path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
     param_cols = [a.path for a in plan.axes] + [p for a in plan.axes for p, _ in a.linked]
@@ -188,4 +191,4 @@ def write_tables(plan: SweepPlan, points: Sequence[Point], out: Path,
                     *(_csv_value(v) for v in values), *ok_members,
                     _csv_value(r["error"])])
     atomic_write_text(csv_path, buf.getvalue())
-    return json_path, csv_path, rows
+    return json_path, csv_path, rows, trend

@@ -365,12 +365,7 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         _close(client)
         compute_s = time.monotonic() - t_compute
         bar.close()
-        json_path, csv_path, rows = write_tables(plan, points, out, groups)
-    trend: list[str] = []
-    if groups is not None:
-        from transmission_sim.sweep.ensemble import trend_lines
-
-        trend = [line for key in plan.trend for line in trend_lines(plan, points, rows, key)]
+        json_path, csv_path, rows, trend = write_tables(plan, points, out, groups)
     plots: list[Path] = []
     note = ""
     try:
