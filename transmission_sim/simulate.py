@@ -10,8 +10,8 @@ Order inside exchange step k (identical to the lockstep ROS run)::
     bearings[k]   = step_bearing_forces(out)                   (driveline_integrator node, with a geometry)
     housing[k]    = HousingChannel.process(out.mesh_force_n, bearings[k])   (housing_estimator node)
 
-Every message is written with its stamp as log time into a rosbag2 MCAP bag through
-``bag.BagWriter``: the time its values refer to (t_k for the inputs of step k and the batches
+Every message is serialized by ``bag.encoders`` (CDR straight from the arrays, the bytes rosbags
+writes) and written with its stamp as log time into a rosbag2 MCAP bag through ``bag.BagWriter``: the time its values refer to (t_k for the inputs of step k and the batches
 that start at t_k, t_(k+1) for the state at the end of step k and /clock), so
 ``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
 against this one value by value. Ctrl-C finalizes the bag with the steps done so far. The messages
@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from transmission_sim.analysis.series import EXCLUDE_KEY, SKIP_KEY
-from transmission_sim.bag import TOPICS, BagWriter, builders
+from transmission_sim.bag import TOPICS, BagWriter, encoders
 from transmission_sim.bag.background import BackgroundWriter
 from transmission_sim.bag.run_end import COMPLETE, run_end_data
 from transmission_sim.bag.tcu_replay import tcu_schedule
@@ -108,19 +108,27 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
         end = COMPLETE
         bg = BackgroundWriter(writer)  # builds and writes the messages while the next step integrates
         raised = False  # the loop itself raised (that error propagates, not a later one of the thread)
-        housing_names = tuple(housing.estimator.output_names) if housing is not None else ()
+        # CDR straight from the arrays (bag.encoders): the bytes rosbags would write for these messages
+        encode_excitation, encode_command = encoders.EngineExcitationEncoder(), encoders.TcuCommandEncoder()
+        encode_clock = encoders.ClockEncoder()
+        encode_state = encoders.DrivelineStateEncoder(
+            model.body_names, model.coupling_names, model.mesh_names, model.mesh_half_backlash_m,
+            model.mesh_output_base_radius_m, sim.sample_period_s, sim.samples_per_step)
+        encode_bearings = (encoders.BearingForcesEncoder(bmap.bearing_names, sim.sample_period_s, sim.samples_per_step)
+                           if bmap is not None else None)
+        encode_housing = (encoders.HousingAccelerationEncoder(housing.estimator.output_names, sample_period_s,
+                                                              sim.samples_per_step, housing.frf.name)
+                          if housing is not None else None)
 
         def _downstream_messages(k: int, t_ns: int, out_k: Any) -> list[tuple[str, int, Any]]:
             """Bearing forces (driveline_integrator node) and housing acceleration (housing_estimator)."""
             msgs, forces = [], None
             if bmap is not None:
                 forces = step_bearing_forces(bmap, model.coupling_names, out_k)
-                msgs.append(("/driveline/bearing_forces", t_ns, builders.bearing_forces_msg(
-                    k, t_ns, out_k.sample_period_s, forces.shape[0], bmap.bearing_names, forces)))
+                msgs.append(("/driveline/bearing_forces", t_ns, encode_bearings(k, t_ns, forces)))
             if housing is not None:
                 acc = housing.process(out_k.mesh_force_n, forces)
-                msgs.append(("/housing/acceleration", t_ns, builders.housing_acceleration_msg(
-                    k, t_ns, sample_period_s, acc.shape[0], housing_names, acc, housing.frf.name)))
+                msgs.append(("/housing/acceleration", t_ns, encode_housing(k, t_ns, acc)))
             return msgs
 
         try:
@@ -131,21 +139,18 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                 cmd = command_at(k, t_s)
                 out_k = sim.step(ex, cmd)  # first: a step that fails leaves no message of it in the bag
                 end_ns = t_ns + step_ns  # the state's values are those at the end of the step
-                bg.submit(k, "/engine/excitation", t_ns, builders.engine_excitation_msg,
+                bg.submit(k, "/engine/excitation", t_ns, encode_excitation,
                           k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad)
-                bg.submit(k, "/tcu/command", t_ns, builders.tcu_command_msg,
+                bg.submit(k, "/tcu/command", t_ns, encode_command,
                           k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
-                          dict(zip(cmd.clutch_names, cmd.clutch_capacity_nm.tolist())),
-                          dict(zip(cmd.sleeve_names, cmd.sleeve_position_m.tolist())))
+                          cmd.clutch_names, cmd.clutch_capacity_nm, cmd.sleeve_names, cmd.sleeve_position_m)
                 if loop is not None:
                     loop.observe(out_k)
-                bg.submit(k, "/driveline/state", end_ns, builders.driveline_state_msg,
-                          k, end_ns, out_k.time_s, model.body_names, out_k.angle_rad, out_k.speed_rad_s,
-                          model.coupling_names, out_k.coupling_torque_nm, out_k.coupling_loss_power_w,
-                          model.mesh_names, model.mesh_half_backlash_m, model.mesh_output_base_radius_m,
-                          out_k.sample_period_s, out_k.mesh_force_n.shape[0], out_k.mesh_displacement_m,
-                          out_k.mesh_velocity_m_s, out_k.mesh_acceleration_m_s2, out_k.mesh_force_n)
-                bg.submit(k, "/clock", end_ns, builders.clock_msg, end_ns)  # the newest state's time
+                bg.submit(k, "/driveline/state", end_ns, encode_state,
+                          k, end_ns, out_k.time_s, out_k.angle_rad, out_k.speed_rad_s, out_k.coupling_torque_nm,
+                          out_k.coupling_loss_power_w, out_k.mesh_displacement_m, out_k.mesh_velocity_m_s,
+                          out_k.mesh_acceleration_m_s2, out_k.mesh_force_n)
+                bg.submit(k, "/clock", end_ns, encode_clock, end_ns)  # the newest state's time
                 if bmap is not None or housing is not None:  # in the writer thread too: in order, after the state
                     bg.submit_many(k, _downstream_messages, k, t_ns, out_k)
                 done = k + 1

@@ -1,7 +1,8 @@
 """A worker thread that builds, serializes and writes a :class:`BagWriter`'s messages, in order.
 
 ``simulate`` hands every message of a step over as ``(topic, log time, builder, arguments)``;
-the thread calls ``builder(*arguments)`` and :meth:`BagWriter.write_message`. The compiled kernel
+the thread calls ``builder(*arguments)`` and :meth:`BagWriter.write` (the builder returned CDR
+bytes, :mod:`.encoders`) or :meth:`BagWriter.write_message` (a message object). The compiled kernel
 releases the GIL while it integrates (``nogil``), so on two cores the message building, the CDR
 serialization, the MCAP write and the zstd compression of step k run while step k + 1 integrates
 (issue 13). One consumer keeps the order, so the bag is byte-for-byte the one written inline.
@@ -86,10 +87,10 @@ class BackgroundWriter:
                 continue  # keep draining so that the producer never blocks on a dead writer
             step, topic, time_ns, build, args = item
             try:
-                if topic is None:  # submit_many
-                    for t, ns, msg in build(*args):
+                for t, ns, msg in build(*args) if topic is None else ((topic, time_ns, build(*args)),):
+                    if isinstance(msg, bytes):  # serialized already (bag.encoders)
+                        self._writer.write(t, ns, msg)
+                    else:
                         self._writer.write_message(t, ns, msg)
-                else:
-                    self._writer.write_message(topic, time_ns, build(*args))
             except BaseException as err:  # reported to the producer, the thread goes on draining
                 self._error, self.failed_step = err, step

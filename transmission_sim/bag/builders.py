@@ -28,6 +28,7 @@ __all__ = [
     "housing_acceleration_msg",
     "tcu_command_msg",
     "time_msg",
+    "time_parts",
 ]
 
 _NS_PER_S = 1_000_000_000
@@ -54,14 +55,20 @@ def _check_len(arr: Any, n: int, what: str) -> None:
         raise BagError(f"message builder: {what} has {len(arr)} elements, expected {n}")
 
 
-def time_msg(time_ns: int) -> Any:
-    """builtin_interfaces/Time from a time (ns, >= 0)."""
+def time_parts(time_ns: int) -> tuple[int, int]:
+    """(sec, nanosec) of builtin_interfaces/Time for a time (ns, >= 0, within int32 seconds)."""
     t = int(time_ns)
     if t < 0:
-        raise BagError(f"message builder: negative time {t} ns")
+        raise BagError(f"message time: negative time {t} ns")
     sec, nanosec = divmod(t, _NS_PER_S)
     if sec > 2**31 - 1:
-        raise BagError(f"message builder: time {t} ns does not fit builtin_interfaces/Time")
+        raise BagError(f"message time: {t} ns does not fit builtin_interfaces/Time")
+    return sec, nanosec
+
+
+def time_msg(time_ns: int) -> Any:
+    """builtin_interfaces/Time from a time (ns, >= 0)."""
+    sec, nanosec = time_parts(time_ns)
     return _type("builtin_interfaces/msg/Time")(sec=sec, nanosec=nanosec)
 
 
