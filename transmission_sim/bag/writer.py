@@ -88,9 +88,33 @@ _CHUNK_CRC_OFFSET: Final = 1 + 8 + 24
 and end time, uncompressed size (MCAP specification, Chunk op 0x06)."""
 
 
+_MESSAGE_HEAD: Final = struct.Struct("<BQHIQQ")
+"""A Message record up to its data: opcode 0x05, record length, channel id, sequence (0, as
+rosbags), log time, publish time (MCAP specification, Message op 0x05)."""
+
+_CHUNK_BYTES: Final = 2**20
+"""A chunk is closed once its uncompressed records pass this size (as rosbags)."""
+
+
 class _CrcMcapWriter(McapWriter):
     """rosbags' MCAP storage, with each chunk's CRC-32 of its uncompressed records written (rosbags
-    writes 0, "not computed", so a corrupt chunk went unnoticed by every reader)."""
+    writes 0, "not computed", so a corrupt chunk went unnoticed by every reader), and a message
+    written with one struct pack (the same bytes as rosbags' record by record writes, issue 13)."""
+
+    def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
+        chunk, cid = self.chunk, connection.id
+        self.message_start_time = min(timestamp, self.message_start_time)
+        self.message_end_time = max(timestamp, self.message_end_time)
+        self.channel_stats[cid] += 1
+        chunk.message_start_time = min(timestamp, chunk.message_start_time)
+        chunk.message_end_time = max(timestamp, chunk.message_end_time)
+        bio = chunk.bio
+        offset = bio.tell()
+        chunk.msgs[cid].append((timestamp, offset))
+        bio.write(_MESSAGE_HEAD.pack(0x05, 22 + len(data), cid, 0, timestamp, timestamp))
+        bio.write(data)
+        if offset + 31 + len(data) > _CHUNK_BYTES:
+            self.close_chunk()
 
     def close_chunk(self) -> None:
         records = self.chunk.bio.getvalue()
@@ -132,6 +156,15 @@ _ROSBAGS_DISTRO: Final = re.compile(r"^( *)ros_distro: rosbags$", re.MULTILINE)
 
 class _Writer(Writer):
     STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _CrcMcapWriter}
+
+    def write(self, connection: Connection, timestamp: int, data: bytes | memoryview) -> None:
+        """As rosbags (STORAGE compression), without its list search of the connection: BagWriter
+        passes only connections it added."""
+        assert self.storage is not None
+        self.storage.write(connection, timestamp, data)
+        self.counts[connection.id] += 1
+        self.min_timestamp = min(timestamp, self.min_timestamp)
+        self.max_timestamp = max(timestamp, self.max_timestamp)
 
     def close(self) -> None:
         """As rosbags, with ``ros_distro`` :data:`ROS_DISTRO` in metadata.yaml too."""
@@ -338,7 +371,10 @@ class BagWriter:
         Raises:
             BagError: Topic not added, bag not open or finalized, or a negative time.
         """
-        with self._busy():
+        self._lock.acquire()  # as _busy(), spelled out: this runs for every message
+        self._write_thread = threading.get_ident()
+        self._in_write += 1
+        try:
             writer = self._require_open(topic)
             conn = self._connections.get(topic)
             if conn is None:
@@ -352,6 +388,12 @@ class BagWriter:
             except (WriterError, OSError) as err:
                 raise BagError(f"{self.path}: topic {topic!r}: write failed: {err}") from err
             self._counts[topic] += 1
+        finally:
+            self._in_write -= 1
+            if self._finalize_pending and not self._in_write:
+                self._finalize_pending = False
+                self._finalize_locked()
+            self._lock.release()
 
     def write_message(self, topic: str, log_time_ns: int, msg: object) -> None:
         """Serialize the rosbags message object ``msg`` to CDR and :meth:`write` it.

@@ -42,7 +42,7 @@ from numba import njit
 __all__ = ["PartitionedConvolver", "partition_plan"]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, nogil=True)
 def _direct_head(x, base, count, head, out):  # pragma: no cover - numba
     """out[o, j] = sum_i sum_k head[o, i, k] x[i, base + j - k], j < count (the first taps, direct)."""
     n_out, n_in, n_taps = head.shape
@@ -56,7 +56,7 @@ def _direct_head(x, base, count, head, out):  # pragma: no cover - numba
                     out[o, j] += c * x[i, base + j - k]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, nogil=True)
 def _mac(fdl, base, kern, p0, p1, k0, k1, acc):  # pragma: no cover - numba
     """acc[k, o] += sum_{p0 <= p < p1} sum_i fdl[k, base + p, i] kern[k, o, p, i] for k0 <= k < k1.
 

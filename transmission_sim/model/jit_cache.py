@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["COMPILE_NOTICE", "kernels_cached"]
+__all__ = ["COMPILE_NOTICE", "kernels_cached", "own_name"]
 
 COMPILE_NOTICE = ("compiling the numba kernels of this element set (once per checkout and model/ edit: "
                   "about 20-40 s on a 2-vCPU VM; cached afterwards)")  # fmt: skip
@@ -34,3 +34,22 @@ def _in_cache(dispatcher) -> bool:
     cache = dispatcher._cache
     key = cache._index_key(None, dispatcher.targetctx.codegen())[1:]
     return any(k[1:] == key for k in cache._cache_file._load_index())
+
+
+def own_name(name: str):
+    """Decorator: give a closure that a factory compiles its own ``__name__`` and ``__qualname__``.
+
+    numba names a compiled function's symbol after its qualified name and a per-process counter.
+    Two closures of one factory (``kernel._stages_of``, ``kernel._advance_of``,
+    ``elements.nl_dispatch._link``) compiled in two processes into two cached entry points can get
+    the same symbol, and a process that loads both links one body into both: the AT's
+    ``advance_full`` ran the ``_rhs_fast`` stages after a warm-up of ``advance_fast`` had loaded
+    first (silently wrong numbers, found in issue 13). Distinct names keep the symbols distinct
+    whichever process compiled them (``tests/model/test_jit_names.py``)."""
+
+    def rename(fn):
+        fn.__name__ = name
+        fn.__qualname__ = name
+        return fn
+
+    return rename

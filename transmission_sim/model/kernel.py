@@ -140,6 +140,7 @@ from .elements.synchronizer import (
     SY_U,
 )
 from .elements.torsional_backlash import BL_C, BL_DAMP_ALWAYS, BL_K, BL_SIGMA, BL_XB
+from .jit_cache import own_name
 
 __all__ = ["MAX_EVENTS", "advance_fast", "advance_full", "advance_plain", "coupling_outputs", "init_modes", "integrator_for"]
 
@@ -664,6 +665,7 @@ def _stages_of(body, inline=False):
     ``(STAGE_K2, STAGE_F1)`` a step from a known k1 with its end derivative (the next step's k1)."""
 
     @njit(**({"inline": "always"} if inline else {"_nrt": False}))  # cached inside its callers (advance_*)
+    @own_name(f"stages_{body.py_func.__name__}{'_inline' if inline else ''}")
     def stages(first, last, hh, y, y_out, md, fs, inp, m, sc):
         rk, mfw, ftw = sc.rk, sc.mf, sc.ft
         k1, k2, k3, k4, yt, f1 = rk[RK_K1], rk[RK_K2], rk[RK_K3], rk[RK_K4], rk[RK_YT], rk[RK_F1]
@@ -875,6 +877,7 @@ def _advance_of(stages):
     entry points, which are cached and load without compiling anything."""
 
     @njit(_nrt=False)
+    @own_name(f"settle_{stages.py_func.__name__}")
     def settle(y, md, fs, inp, m, sc):
         """Locked friction rows that cannot hold at the step start break away, the worst first."""
         ft0 = sc.ft[AT_Y]
@@ -894,6 +897,7 @@ def _advance_of(stages):
             md.fc_mode[worst] = 1 if ft0[worst] > 0.0 else -1
 
     @njit(_nrt=False)
+    @own_name(f"advance_{stages.py_func.__name__}")
     def advance(y, md, fs, n_sub, h, step_s, sub_per_sample, exact, inp, m, sc, out_disp, out_vel, out_acc,
                 out_force, ev_count):
         """Integrate one exchange step of ``n_sub`` RK4 substeps of ``h`` (s), in place on ``y``

@@ -19,6 +19,7 @@ from typing import Any
 
 from numba import njit
 
+from ..jit_cache import own_name
 from . import NL_TYPES
 
 __all__ = ["nl_torque"]
@@ -33,6 +34,7 @@ def _link(kernel_id: int, law: Any, rest: Any) -> Any:
     """``law`` if ``kind == kernel_id``, else the rest of the chain."""
 
     @njit(cache=True, _nrt=False)
+    @own_name(f"link_{kernel_id}")
     def link(kind, d, wa, wb, p, u):
         if kind == kernel_id:
             return law(d, wa, wb, p, u)
