@@ -19,6 +19,17 @@ sequence, and the rest is what the overlap did not hide (never below 0).
 
 Floors (issue 13): simulate RTF >= 0.5 x kernel RTF, lockstep RTF >= 0.5 x simulate RTF (goal
 0.7 x), for the default and the DCT upshift; the closed loop is reported.
+
+Per node, the steady CPU per step of every lockstep run, from the integrator's /diagnostics in
+its bag (``cpu_per_step_ms <node>`` over one-second windows from /proc, the first window dropped:
+start-up, imports and DDS discovery are not per-step costs).
+
+Then the realtime node set (issue 13's HIL case): ``dct_upshift_1_to_4`` at 1 ms for 60 s (10 s
+with ``--quick``; the TCU log's last command is held past its 6.48 s), every node in its own
+process, recording on: the five processes' CPU together (CPUs, the same /diagnostics windows;
+ceiling 1.0, shown as "headroom" = 1 - CPUs with floor 0), the real-time factor, step-start
+jitter and step busy time p99, and the platform stalls of a SCHED_OTHER busy loop measured just
+before (``bench_realtime.platform_stalls``).
 """
 
 from __future__ import annotations
@@ -107,6 +118,56 @@ def lockstep_rtf(path: Path, scn, overrides: dict, tmp: Path, domain_id: int | N
     return {"rtf": summary.real_time_factor, "wall_s": summary.wall_time_s}
 
 
+def steady_cpu_ms(bag: Path) -> dict[str, float]:
+    """Mean CPU per step (ms) of each node over the integrator's /diagnostics windows but the first."""
+    from transmission_sim.bag import BagReader
+
+    windows: dict[str, list[float]] = {}
+    with BagReader(bag) as reader:
+        if "/diagnostics" not in reader.topics():
+            return {}
+        for _, _, msg in reader.messages(["/diagnostics"]):
+            for status in msg.status:
+                for kv in status.values:
+                    if kv.key.startswith("cpu_per_step_ms "):
+                        windows.setdefault(kv.key.split(" ", 1)[1], []).append(float(kv.value))
+    return {n: sum(v[1:]) / len(v[1:]) for n, v in windows.items() if len(v) > 1}
+
+
+REALTIME = ("dct_upshift_1_to_4", 60.0)
+CEILING_REALTIME_CPUS = 1.0
+
+
+def realtime_cpu(quick: bool, tmp: Path, domain_id: int | None) -> tuple[dict, list[Row]]:
+    """The realtime DCT node set at 1 ms: CPUs of the five processes, RTF, jitter, step time."""
+    from bench_realtime import platform_stalls
+
+    from transmission_sim.launcher import run_nodes
+    from transmission_sim.model import load_scenario
+
+    name, duration = REALTIME
+    duration = 10.0 if quick else duration
+    path = ROOT / "config" / "scenarios" / f"{name}.yaml"
+    overrides = {"run.duration_s": duration, "run.exchange_step_s": 1e-3}
+    stalls = platform_stalls(5.0)
+    summary = run_nodes(path, load_scenario(path, overrides=overrides), overrides, tmp / "rt", domain_id=domain_id,
+                        realtime=True)
+    per_node = steady_cpu_ms(tmp / "rt")
+    cpus = sum(per_node.values()) / 1.0  # ms of CPU per 1 ms step
+    rt = summary.realtime
+    tag = f"pipeline realtime {name} 1 ms {duration:g} s"
+    data = {"scenario": name, "duration_s": duration, "cpus": cpus, "cpu_per_step_ms": per_node,
+            "real_time_factor": summary.real_time_factor, **rt, "platform_stalls": stalls}
+    rows = [Row(f"{tag}: five processes' CPU", cpus, "CPUs"),
+            Row(f"{tag}: CPU headroom (1 - CPUs, ceiling 1.0 CPU)", CEILING_REALTIME_CPUS - cpus, "CPUs", 0.0),
+            Row(f"{tag}: real-time factor", summary.real_time_factor, "-"),
+            Row(f"{tag}: step-start jitter p99", rt.get("jitter_p99_ms", float("nan")), "ms"),
+            Row(f"{tag}: step busy time p99", rt.get("step_p99_ms", float("nan")), "ms"),
+            Row(f"{tag}: platform stalls > 2 ms (SCHED_OTHER loop, 5 s before)", stalls["gaps_per_s"], "1/s"),
+            Row(f"{tag}: platform stall longest", stalls["max_gap_ms"], "ms")]
+    return data, rows
+
+
 def run(quick: bool, domain_id: int | None = None) -> BenchResult:
     from transmission_sim.model import load_scenario
 
@@ -122,6 +183,7 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
             k = kernel(scn)
             s = simulate_rtf(scn, Path(tmp))
             ls = lockstep_rtf(path, scn, overrides, Path(tmp), domain_id)
+            ls["cpu_per_step_ms"] = steady_cpu_ms(Path(tmp) / "ros")
         shares = {"Simulator.step": k["step_s"] / s["wall_s"], "housing + bearing forces": k["housing_s"] / s["wall_s"]}
         shares["bag and the rest of the loop"] = max(0.0, 1.0 - sum(shares.values()))
         d = {"scenario": name, "duration_s": duration, "kernel": k, "simulate": s, "lockstep": ls,
@@ -140,5 +202,13 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
         ]
         res.text += (f"{name} ({duration:g} s): simulate wall {s['wall_s']:.3f} s = "
                      + ", ".join(f"{key} {100 * v:.0f} %" for key, v in shares.items())
-                     + f"; compiled advance {k['advance_s']:.3f} s of Simulator.step {k['step_s']:.3f} s\n")
+                     + f"; compiled advance {k['advance_s']:.3f} s of Simulator.step {k['step_s']:.3f} s\n"
+                     + f"  lockstep CPU per step: " + ", ".join(f"{n} {v:.3f} ms" for n, v in ls["cpu_per_step_ms"].items())
+                     + f" (sum {sum(ls['cpu_per_step_ms'].values()):.3f} ms)\n")
+    with tempfile.TemporaryDirectory(prefix="tsim_bench_pipeline_rt_") as tmp:
+        res.data["realtime"], rows = realtime_cpu(quick, Path(tmp), domain_id)
+    res.rows += rows
+    rt = res.data["realtime"]
+    res.text += (f"realtime {rt['scenario']} 1 ms: CPU per step " + ", ".join(
+        f"{n} {v:.3f} ms" for n, v in rt["cpu_per_step_ms"].items()) + f" (sum {rt['cpus']:.3f} CPUs)\n")
     return res

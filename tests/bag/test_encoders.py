@@ -84,3 +84,20 @@ def test_wrong_lengths_and_times_are_refused() -> None:
         encoders.ClockEncoder()(2**31 * 10**9)
     with pytest.raises(BagError, match="not supported"):
         encoders.FixedLayout(TOPICS["/diagnostics"], {}, {})
+
+
+def test_fixed_layouts_read_back_what_they_wrote_and_refuse_another_layout() -> None:
+    enc = encoders.DrivelineStateEncoder(["a", "bb"], ["c"], ["m1", "m2"], [1e-4, 2e-4], [0.05, 0.06], 1e-4, 3)
+    force = RNG.standard_normal((3, 2))
+    data = enc(41, 7_000_000, 0.007, np.ones(2), np.ones(2), np.ones(1), np.ones(1), *[force] * 3, force * 2)
+    step, got = enc.decode(data, "step", "mesh_force_n")
+    assert step == 41 and np.array_equal(got.reshape(3, 2), force * 2)
+    other = encoders.DrivelineStateEncoder(["a", "bc"], ["c"], ["m1", "m2"], [1e-4, 2e-4], [0.05, 0.06], 1e-4, 3)
+    renamed = other(41, 7_000_000, 0.007, np.ones(2), np.ones(2), np.ones(1), np.ones(1), *[force] * 4)
+    assert len(renamed) == len(data)  # same length, another body name: refused all the same
+    with pytest.raises(BagError, match="does not match this run's layout"):
+        enc.decode(renamed, "mesh_force_n")
+    bearings = encoders.BearingForcesEncoder(["b1", "b2"], 1e-4, 3)
+    f = RNG.standard_normal((3, 2, 3))
+    step, got = bearings.decode(bearings(5, 10, f), "step", "force_n")
+    assert step == 5 and np.array_equal(got.reshape(3, 2, 3), f)

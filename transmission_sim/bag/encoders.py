@@ -87,6 +87,24 @@ class FixedLayout:
         self.template: bytes = bytes(self._buf)
         """The message with every number zero."""
         del self._buf
+        edges = sorted((offset, offset + 8 * n if st is None else offset + st.size) for offset, n, st in self.slots.values())
+        self._fixed_spans = [(a, b) for a, b in zip([0] + [e for _, e in edges], [o for o, _ in edges] + [len(self.template)])
+                             if b > a]
+        """Byte ranges no number is written into: the encapsulation, strings, counts, padding."""
+
+    def matches(self, data: bytes) -> bool:
+        """Whether ``data`` is a message of this layout: the same length and the same bytes outside the
+        numbers (names, counts), so that :meth:`read` reads what it names."""
+        template = self.template
+        return len(data) == len(template) and all(data[a:b] == template[a:b] for a, b in self._fixed_spans)
+
+    def read(self, data: bytes, path: str) -> Any:
+        """The value at ``path`` of a message of this layout (:meth:`matches`): a number, or a
+        read-only float64 array over ``data``."""
+        offset, n, st = self.slots[path]
+        if st is not None:
+            return st.unpack_from(data, offset)[0]
+        return np.frombuffer(data, dtype=np.float64, count=n, offset=offset)
 
     def _walk(self, msgtype: str, prefix: str, strings: dict[str, Any], lengths: dict[str, int]) -> None:
         for name, (nodetype, desc) in typestore().fielddefs[msgtype][1]:
@@ -160,22 +178,24 @@ class _Encoder:
     FIELDS: tuple[str, ...] = ()
 
     def __init__(self) -> None:
-        self._layouts: dict[tuple[Any, ...], tuple[bytes, int, _Packer]] = {}
+        self._layouts: dict[tuple[Any, ...], tuple[bytes, int, _Packer, FixedLayout]] = {}
 
     def _layout(self, key: tuple[Any, ...], strings: dict[str, Any], lengths: dict[str, int],
-                fixed: dict[str, Any] | None = None) -> tuple[bytes, int, _Packer]:
+                fixed: dict[str, Any] | None = None) -> tuple[bytes, int, _Packer, FixedLayout]:
         entry = self._layouts.get(key)
         if entry is None:
             layout = FixedLayout(self.MSGTYPE, strings, lengths)
             buf = bytearray(layout.template)
             for path, value in (fixed or {}).items():
                 layout.fill(buf, path, value)
-            entry = self._layouts[key] = (bytes(buf), layout.slots[self.STAMP][0], layout.packer(self.FIELDS))
+            layout.template = bytes(buf)  # with the fixed numbers: what matches() compares
+            entry = self._layouts[key] = (layout.template, layout.slots[self.STAMP][0], layout.packer(self.FIELDS),
+                                          layout)
         return entry
 
     @staticmethod
-    def _encode(entry: tuple[bytes, int, _Packer], stamp_ns: int, values: Sequence[Any]) -> bytes:
-        template, stamp_at, pack = entry
+    def _encode(entry: tuple[bytes, int, _Packer, FixedLayout], stamp_ns: int, values: Sequence[Any]) -> bytes:
+        template, stamp_at, pack, _ = entry
         buf = bytearray(template)
         _stamp(buf, stamp_at, stamp_ns)
         pack(buf, values)
@@ -222,12 +242,32 @@ class TcuCommandEncoder(_Encoder):
                                               float(brake_pressure_pa), clutch_capacity_nm, sleeve_position_m))
 
 
-class DrivelineStateEncoder(_Encoder):
+class _FixedEncoder(_Encoder):
+    """An encoder of one layout (fixed names and lengths), which also reads its messages back."""
+
+    _entry: tuple[bytes, int, _Packer, FixedLayout]
+    TOPIC = ""
+
+    def decode(self, data: bytes, *paths: str) -> list[Any]:
+        """The values at ``paths`` of the serialized message ``data`` (arrays are read-only views).
+
+        Raises:
+            BagError: ``data`` is not a message of this layout (other names or sample counts).
+        """
+        layout = self._entry[3]
+        if not layout.matches(data):
+            raise BagError(f"{self.TOPIC}: a message of {len(data)} bytes does not match this run's layout "
+                           f"({len(layout.template)} bytes: names, counts and samples per step of the scenario)")
+        return [layout.read(data, p) for p in paths]
+
+
+class DrivelineStateEncoder(_FixedEncoder):
     """transmission_sim_msgs/DrivelineState of one model: the names, the mesh constants, the sample
     period and the samples per step are fixed at construction; the call takes the step's values
     (batched arrays [sample][mesh], flattened row-major)."""
 
-    MSGTYPE = TOPICS["/driveline/state"]
+    TOPIC = "/driveline/state"
+    MSGTYPE = TOPICS[TOPIC]
     FIELDS = ("step", "time_s", "angle_rad", "speed_rad_s", "coupling_torque_nm", "coupling_loss_power_w",
               "mesh_displacement_m", "mesh_velocity_m_s", "mesh_acceleration_m_s2", "mesh_force_n")
 
@@ -252,7 +292,7 @@ class DrivelineStateEncoder(_Encoder):
             mesh_displacement_m, mesh_velocity_m_s, mesh_acceleration_m_s2, mesh_force_n))
 
 
-class _BatchEncoder(_Encoder):
+class _BatchEncoder(_FixedEncoder):
     """A batched message of fixed names, sample period and samples per step: BearingForces and
     HousingAcceleration."""
 
@@ -275,7 +315,8 @@ class _BatchEncoder(_Encoder):
 class BearingForcesEncoder(_BatchEncoder):
     """transmission_sim_msgs/BearingForces: ``values`` [sample][bearing][xyz] (N)."""
 
-    MSGTYPE = TOPICS["/driveline/bearing_forces"]
+    TOPIC = "/driveline/bearing_forces"
+    MSGTYPE = TOPICS[TOPIC]
     FIELDS = ("step", "force_n")
     NAMES, VALUES, PER_NAME = "bearing_names", "force_n", 3
 
@@ -283,7 +324,8 @@ class BearingForcesEncoder(_BatchEncoder):
 class HousingAccelerationEncoder(_BatchEncoder):
     """transmission_sim_msgs/HousingAcceleration: ``values`` [sample][channel] (m/s^2)."""
 
-    MSGTYPE = TOPICS["/housing/acceleration"]
+    TOPIC = "/housing/acceleration"
+    MSGTYPE = TOPICS[TOPIC]
     FIELDS = ("step", "acceleration_m_s2")
     NAMES, VALUES = "channel_names", "acceleration_m_s2"
 

@@ -30,6 +30,7 @@ from typing import Any
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
+from transmission_sim.bag import cdr
 from transmission_sim.model import ModelError
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.pacing import steps_to_publish
@@ -64,14 +65,17 @@ class ClockDrivenSource(Node):
             raise ModelError("ros parameters", "pace", f"{self.pace!r} is not one of {', '.join(PACES)}")
         self.out = HeldPublisher(self, msg_type, topic, STEP_QOS, readers_parameter(self))
         if self.pace == "request":
-            self.sub = self.create_subscription(Clock, INPUT_REQUEST_TOPIC, self._on_request, STEP_QOS)
+            self.sub = self.create_subscription(Clock, INPUT_REQUEST_TOPIC, self._on_request, STEP_QOS, raw=True)
             self.get_logger().info(f"up: {topic} answers {INPUT_REQUEST_TOPIC} (lead {self.lead_steps} steps)")
         else:
             self.get_logger().info(f"up: {topic} played on the wall clock, {self.n_steps} steps, once its readers "
                                    f"({', '.join(self.out.readers)}) are matched")
 
-    def _on_request(self, msg: Any) -> None:
-        t_ns = convert.stamp_ns(msg.clock)
+    def _on_request(self, data: bytes) -> None:
+        t_ns = cdr.stamp_ns(data)  # raw: the stamp read straight from the CDR bytes
+        if t_ns is None:
+            self.get_logger().error(f"{INPUT_REQUEST_TOPIC}: a message of {len(data)} bytes is not little-endian CDR")
+            return
         step, rem = divmod(t_ns, self.step_ns)
         if rem:
             self.get_logger().error(f"{INPUT_REQUEST_TOPIC} {t_ns} ns is not on the exchange grid of {self.step_ns} ns")

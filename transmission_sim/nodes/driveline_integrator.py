@@ -64,7 +64,8 @@ from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
 
-from transmission_sim.bag import cdr
+from transmission_sim.bag import cdr, encoders
+from transmission_sim.bag.typestore import TOPICS, typestore
 from transmission_sim.model import ModelError, build_simulator, compile_scenario
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.clock_source import INPUT_REQUEST_TOPIC
@@ -141,6 +142,13 @@ class DrivelineIntegrator(Node):
         self.arrival = {"/engine/excitation": 0.0, "/tcu/command": 0.0}  # monotonic time of the newest input
         self.input_wait_s = 0.0  # wall time spent waiting for inputs (s)
 
+        # high-rate messages go out as CDR bytes from the arrays (bag.encoders, the bytes the bag holds)
+        self.encode_clock = encoders.ClockEncoder()
+        self.encode_state = encoders.DrivelineStateEncoder(
+            self.model.body_names, self.model.coupling_names, self.model.mesh_names, self.model.mesh_half_backlash_m,
+            self.model.mesh_output_base_radius_m, self.sim.sample_period_s, self.sim.samples_per_step)
+        self.encode_bearings = (None if self.bearing_map is None else encoders.BearingForcesEncoder(
+            self.bearing_map.bearing_names, self.sim.sample_period_s, self.sim.samples_per_step))
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
         self.request_pub = self.create_publisher(Clock, INPUT_REQUEST_TOPIC, STEP_QOS)
         self.clock_steps = 0  # /clock has been published up to t_(clock_steps)
@@ -148,20 +156,35 @@ class DrivelineIntegrator(Node):
         self.bearing_pub = (None if self.bearing_map is None else  # no geometry: the topic does not exist
                             self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS))
         self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
-        self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS)
-        self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS)
+        # raw: rosbags decodes these small messages several times faster than rclpy builds its objects
+        self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS,
+                                               raw=True)
+        self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS, raw=True)
         # flow control only: raw, so that only the step is read (no deserialization per step)
         self.housing_sub = self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing,
                                                     STEP_QOS, raw=True)
 
     # callbacks take one argument (EventsExecutor, rclpy 7.1.6)
-    def _on_excitation(self, msg: Any) -> None:
-        self.excitation[int(msg.step)] = msg
-        self.arrival["/engine/excitation"] = time.monotonic()
+    def _on_excitation(self, data: bytes) -> None:
+        msg = self._decode("/engine/excitation", data)
+        if msg is not None:
+            self.excitation[int(msg.step)] = msg
+            self.arrival["/engine/excitation"] = time.monotonic()
 
-    def _on_command(self, msg: Any) -> None:
-        self.command[int(msg.step)] = msg
-        self.arrival["/tcu/command"] = time.monotonic()
+    def _on_command(self, data: bytes) -> None:
+        msg = self._decode("/tcu/command", data)
+        if msg is not None:
+            self.command[int(msg.step)] = msg
+            self.arrival["/tcu/command"] = time.monotonic()
+
+    def _decode(self, topic: str, data: bytes) -> Any:
+        """The rosbags message of a raw ``topic`` message; None (logged, dropped) if it does not decode."""
+        try:
+            return typestore().deserialize_cdr(data, TOPICS[topic])
+        except Exception as err:  # a foreign publisher's malformed message: the step waits, then times out naming it
+            self.get_logger().error(f"{topic}: dropped a message of {len(data)} bytes that does not decode as "
+                                    f"{TOPICS[topic]}: {err}")
+            return None
 
     def _on_housing(self, data: bytes) -> None:
         step = cdr.step(data)
@@ -271,10 +294,11 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> 
         out = node.sim.step(ex, None)
     if node.bearing_pub is not None:  # bearing reactions (000 eq. 2-3); before the state, which ends a run
         forces = step_bearing_forces(node.bearing_map, node.model.coupling_names, out)
-        node.bearing_pub.publish(convert.bearing_forces_msg(
-            BearingForces, k * node.step_ns, k, out.sample_period_s, node.bearing_map.bearing_names, forces))
+        node.bearing_pub.publish(node.encode_bearings(k, k * node.step_ns, forces))
     end_ns = (k + 1) * node.step_ns  # the state's values are those at the end of the step
-    node.state_pub.publish(convert.driveline_state_msg(DrivelineState, end_ns, node.model, out))
+    node.state_pub.publish(node.encode_state(
+        out.step, end_ns, out.time_s, out.angle_rad, out.speed_rad_s, out.coupling_torque_nm, out.coupling_loss_power_w,
+        out.mesh_displacement_m, out.mesh_velocity_m_s, out.mesh_acceleration_m_s2, out.mesh_force_n))
 
 
 def _publish_clock(node: DrivelineIntegrator, steps_done: int, wait_s: float = 0.0) -> None:
@@ -289,7 +313,7 @@ def _publish_clock(node: DrivelineIntegrator, steps_done: int, wait_s: float = 0
     if not node.state_pub.wait_for_all_acked(Duration(seconds=wait_s)):
         return  # not yet: the next step tries again
     for k in range(node.clock_steps + 1, steps_done + 1):
-        node.clock_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+        node.clock_pub.publish(node.encode_clock(k * node.step_ns))
     node.clock_steps = steps_done
 
 
@@ -306,7 +330,7 @@ def lockstep_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     def announce(upto: int) -> None:
         nonlocal announced
         while announced < min(upto, node.n_steps):
-            node.request_pub.publish(Clock(clock=convert.stamp(announced * node.step_ns)))
+            node.request_pub.publish(node.encode_clock(announced * node.step_ns))
             announced += 1
 
     announce(node.lookahead)
@@ -427,7 +451,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     late = {"/engine/excitation": 0, "/tcu/command": 0}
     silent: set[str] = set()
     # step 0 is a handshake: its inputs are awaited as in lockstep, then the wall clock takes over
-    node.request_pub.publish(Clock(clock=convert.stamp(0)))
+    node.request_pub.publish(node.encode_clock(0))
     if node.external_tcu:  # hold the scenario's command until the external TCU speaks
         node.command.setdefault(0, convert.tcu_command_msg(TcuCommand, 0, 0, node.scenario.tcu.command))
     node.wait_for(executor, 0)
@@ -455,7 +479,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         now = time.monotonic()
         pacer.begin_step(k, now)
         if k > 0:
-            node.request_pub.publish(Clock(clock=convert.stamp(k * node.step_ns)))
+            node.request_pub.publish(node.encode_clock(k * node.step_ns))
             _publish_clock(node, k)  # up to state k - 1, the newest published, once acknowledged
         for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
             external = topic == "/tcu/command" and node.external_tcu

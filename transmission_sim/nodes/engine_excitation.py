@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 
+from transmission_sim.bag import encoders
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.clock_source import ClockDrivenSource, source_loop
 from transmission_sim.nodes.runtime import StopFlag, run_node
@@ -16,9 +17,13 @@ from transmission_sim_msgs.msg import EngineExcitation
 
 def make_node(stop: StopFlag) -> ClockDrivenSource:
     node = ClockDrivenSource("engine_excitation", "/engine/excitation", EngineExcitation, stop)
-    scenario = node.scenario
-    node.make = lambda step, t_ns: convert.engine_excitation_msg(
-        EngineExcitation, step, t_ns, scenario.engine_input(step=step, time_s=t_ns / convert.NS_PER_S))
+    scenario, encode = node.scenario, encoders.EngineExcitationEncoder()  # CDR bytes straight from the arrays
+
+    def make(step: int, t_ns: int) -> bytes:
+        ex = scenario.engine_input(step=step, time_s=t_ns / convert.NS_PER_S)
+        return encode(step, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad)
+
+    node.make = make
     return node
 
 

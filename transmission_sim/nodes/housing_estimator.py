@@ -22,7 +22,9 @@ from typing import Any
 import numpy as np
 from rclpy.node import Node
 
+from transmission_sim.bag import encoders
 from transmission_sim.model import compile_scenario
+from transmission_sim.model.simulator import step_counts
 from transmission_sim.model.setup import build_housing
 from transmission_sim.nodes import convert
 from transmission_sim.nodes.qos import STEP_QOS
@@ -51,34 +53,44 @@ class HousingEstimatorNode(Node):
         self.complete: list[tuple[int, int, np.ndarray, np.ndarray | None]] = []  # (step, stamp ns, mesh, bearings)
         self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,
                                  readers_parameter(self))
+        # raw in, raw out: the inputs are read at their fixed offsets in the CDR bytes of this model's
+        # layout (bag.encoders), the output is written the same way
+        run = scenario.run
+        _, self.samples_per_step = step_counts(run.exchange_step_s, run.substep_s, run.output_rate_hz)
+        self.state_layout = encoders.DrivelineStateEncoder(
+            model.body_names, model.coupling_names, model.mesh_names, model.mesh_half_backlash_m,
+            model.mesh_output_base_radius_m, self.sample_period_s, self.samples_per_step)
+        self.encode = encoders.HousingAccelerationEncoder(self.housing.estimator.output_names, self.sample_period_s,
+                                                          self.samples_per_step, self.housing.frf.name)
         if "/driveline/state" in self.needs:
-            self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS)
+            self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS, raw=True)
         if "/driveline/bearing_forces" in self.needs:
+            self.bearing_layout = encoders.BearingForcesEncoder(self.housing.bearing_map.bearing_names,
+                                                                self.sample_period_s, self.samples_per_step)
             self.bearing_sub = self.create_subscription(BearingForces, "/driveline/bearing_forces",
-                                                        self._on_bearings, STEP_QOS)
+                                                        self._on_bearings, STEP_QOS, raw=True)
 
-    def _on_state(self, msg: Any) -> None:
+    def _on_state(self, data: bytes) -> None:
         self.received += 1
-        self._arrived(int(msg.step), "/driveline/state", convert.stamp_ns(msg.header.stamp), convert.mesh_forces(msg))
+        step, force = self.state_layout.decode(data, "step", "mesh_force_n")
+        self._arrived(step, "/driveline/state", force.reshape(self.samples_per_step, self.n_meshes))
 
-    def _on_bearings(self, msg: Any) -> None:
+    def _on_bearings(self, data: bytes) -> None:
         self.received += 1
-        n = int(msg.samples_per_step)
-        forces = np.asarray(msg.force_n, dtype=np.float64).reshape(n, self.n_bearings, 3)
-        self._arrived(int(msg.step), "/driveline/bearing_forces", convert.stamp_ns(msg.header.stamp), forces)
+        step, force = self.bearing_layout.decode(data, "step", "force_n")
+        self._arrived(step, "/driveline/bearing_forces", force.reshape(self.samples_per_step, self.n_bearings, 3))
 
-    def _arrived(self, step: int, topic: str, stamp_ns: int, forces: np.ndarray) -> None:
+    def _arrived(self, step: int, topic: str, forces: np.ndarray) -> None:
         """Queue step ``step`` once every topic it needs has arrived (each arrives in step order)."""
         parts = self.parts.setdefault(step, {})
-        parts[topic] = (stamp_ns, forces)
+        parts[topic] = forces
         if len(parts) < len(self.needs):
             return
         del self.parts[step]
-        _, first = parts[self.needs[0]]
         stamp = step * self.step_ns  # a batch is stamped with its first sample: the start of the step
-        n = first.shape[0]
-        mesh = parts["/driveline/state"][1] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
-        bearings = parts["/driveline/bearing_forces"][1] if "/driveline/bearing_forces" in parts else (
+        n = self.samples_per_step
+        mesh = parts["/driveline/state"] if "/driveline/state" in parts else np.zeros((n, self.n_meshes))
+        bearings = parts["/driveline/bearing_forces"] if "/driveline/bearing_forces" in parts else (
             np.zeros((n, self.n_bearings, 3)) if self.n_bearings else None)
         self.complete.append((step, stamp, mesh, bearings))
 
@@ -91,13 +103,10 @@ class HousingEstimatorNode(Node):
             mesh = np.concatenate([s[2] for s in steps])
             bearings = np.concatenate([s[3] for s in steps]) if steps[0][3] is not None else None
             acc = self.housing.process(mesh, bearings)
-            names = tuple(self.housing.estimator.output_names)
             start = 0
             for step, stamp, m, _ in steps:
                 n = m.shape[0]
-                self.out.publish(convert.housing_acceleration_msg(
-                    HousingAcceleration, step, stamp, self.sample_period_s, names, acc[start:start + n],
-                    self.housing.frf.name))
+                self.out.publish(self.encode(step, stamp, acc[start:start + n]))
                 start += n
         self.out.flush(force)
 
