@@ -67,7 +67,7 @@ def kernel(scn) -> dict:
     sim = build_simulator(scn, cm)
     engines, commands = _inputs(scn)
     loop = closed_loop_tcu(scn, cm)
-    advance, inside = sim._advance, [0.0]
+    advance, inside = sim._advance_call, [0.0]  # the compiled entry point, resolved by the warm-up step
 
     def timed(*args):
         t = time.perf_counter()
@@ -75,7 +75,7 @@ def kernel(scn) -> dict:
         inside[0] += time.perf_counter() - t
         return r
 
-    sim._advance = timed
+    sim._advance_call = timed
     outs = []
     t0 = time.perf_counter()
     for k in range(scn.run.n_steps):

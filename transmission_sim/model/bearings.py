@@ -58,6 +58,7 @@ Units: forces (N), torques (N m), lengths (m), angles (rad).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -65,6 +66,7 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 from .errors import ModelError
 from .geometry import Geometry, check_meshes, pitch_radii_m
@@ -286,15 +288,9 @@ def bearing_forces_from_mesh_forces(
 def _finish(bmap: BearingMap, flat: FloatArray, half_shaft_torque_nm: npt.ArrayLike | None) -> FloatArray:
     """Tapered-pair axial split and bevel thrusts on the ``[sample][3 n_bearing]`` product, in place."""
     n = flat.shape[0]
-    p = bmap.tapered_hi.size
-    if p:
-        g = flat[:, bmap.tapered_gather]                          # one gather: hi x, hi y, lo x, lo y, K
-        hx, hy, lx, ly, k = g[:, :p], g[:, p:2 * p], g[:, 2 * p:3 * p], g[:, 3 * p:4 * p], g[:, 4 * p:]
-        s_hi = np.sqrt(hx * hx + hy * hy) * bmap.half_s_over_y_hi  # S = 0.5 F_r / Y (SKF)
-        s_lo = np.sqrt(lx * lx + ly * ly) * bmap.half_s_over_y_lo
-        a_hi = np.maximum(s_hi, s_lo + k)                         # SKF X pair, all load cases
-        flat[:, 3 * bmap.tapered_hi + 2] = a_hi
-        flat[:, 3 * bmap.tapered_lo + 2] = k - a_hi               # = -A_lo
+    if bmap.tapered_hi.size:
+        _tapered_split(flat, bmap.tapered_gather, bmap.tapered_hi, bmap.tapered_lo, bmap.half_s_over_y_hi,
+                       bmap.half_s_over_y_lo)
     if bmap.half_shafts:
         if half_shaft_torque_nm is None:
             raise ValueError(f"the geometry has a bevel differential: half_shaft_torque_nm is required "
@@ -302,6 +298,30 @@ def _finish(bmap: BearingMap, flat: FloatArray, half_shaft_torque_nm: npt.ArrayL
         tq = np.abs(np.asarray(half_shaft_torque_nm, dtype=np.float64))
         flat += (tq if tq.ndim == 1 else tq.reshape(n, -1)) @ bmap.bevel_matrix  # 000 eq. 3
     return flat.reshape(n, bmap.n_bearings, 3)
+
+
+@njit(cache=True, nogil=True)
+def _tapered_split(flat, gather, hi, lo, half_hi, half_lo):  # pragma: no cover - numba
+    """SKF X-arrangement split of each tapered pair's axial load, in place on ``[sample][3 n_bearing]``:
+    S = 0.5 F_r / Y per bearing, A_hi = max(S_hi, S_lo + K), A_lo = K - A_hi (SKF, all load cases).
+    The values of a sample are all read (the gather: hi x, hi y, lo x, lo y, K = hi z) before any is
+    written, and ``max`` is numpy's (NaN propagates), so this equals the array form bit for bit."""
+    p = hi.shape[0]
+    a_hi = np.empty(p)
+    k = np.empty(p)
+    for i in range(flat.shape[0]):
+        row = flat[i]
+        for q in range(p):
+            hx, hy = row[gather[q]], row[gather[p + q]]
+            lx, ly = row[gather[2 * p + q]], row[gather[3 * p + q]]
+            k[q] = row[gather[4 * p + q]]
+            s_hi = math.sqrt(hx * hx + hy * hy) * half_hi[q]
+            t = math.sqrt(lx * lx + ly * ly) * half_lo[q] + k[q]
+            a_hi[q] = s_hi if (s_hi >= t or math.isnan(s_hi)) else t  # np.maximum
+        for q in range(p):
+            row[3 * hi[q] + 2] = a_hi[q]
+        for q in range(p):
+            row[3 * lo[q] + 2] = k[q] - a_hi[q]
 
 
 def bearing_map_of(cm: Any) -> BearingMap | None:
@@ -317,5 +337,11 @@ def step_bearing_forces(bmap: BearingMap, coupling_names: Sequence[str], out: An
     samples; the half-shaft torques, for the bevel thrust, at the end of the step)."""
     torque = None
     if bmap.half_shafts:
-        torque = np.array([out.coupling_torque_nm[coupling_names.index(n)] for n in bmap.half_shafts])
+        torque = out.coupling_torque_nm[_half_shaft_rows(bmap.half_shafts, tuple(coupling_names))]
     return bearing_forces_from_mesh_forces(bmap, out.mesh_force_n, torque)
+
+
+@functools.lru_cache(maxsize=32)
+def _half_shaft_rows(half_shafts: tuple[str, ...], coupling_names: tuple[str, ...]) -> npt.NDArray[np.intp]:
+    """Rows of the half-shaft couplings among ``coupling_names`` (looked up once per model)."""
+    return np.array([coupling_names.index(n) for n in half_shafts], dtype=np.intp)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["COMPILE_NOTICE", "kernels_cached", "own_name"]
+__all__ = ["COMPILE_NOTICE", "entry_point", "kernels_cached", "own_name"]
 
 COMPILE_NOTICE = ("compiling the numba kernels of this element set (once per checkout and model/ edit: "
                   "about 20-40 s on a 2-vCPU VM; cached afterwards)")  # fmt: skip
@@ -53,3 +53,16 @@ def own_name(name: str):
         return fn
 
     return rename
+
+
+def entry_point(dispatcher, args: tuple):
+    """The compiled function of ``dispatcher`` for the types of ``args`` (compiled, or loaded from the
+    cache, on first use), to be called with arguments of exactly those types.
+
+    A call through the dispatcher types every argument first: for the kernels' ~60 arrays in named
+    tuples that is 12.6 us of a 3.8 us call of ``coupling_outputs`` (issue 13). :class:`Simulator`
+    resolves its two kernels once and passes them arrays it owns, whose types never change."""
+    key = tuple(dispatcher.typeof_pyval(a) for a in args)
+    if key not in dispatcher.overloads:
+        dispatcher.compile(key)
+    return dispatcher.overloads[key].entry_point

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,7 @@ from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
 from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
 from .elements.synchronizer import SY_BACKLASH_ROW
 from .elements.torsional_backlash import BL_C, BL_K
+from .jit_cache import entry_point
 from .modal import linear_terms
 from .errors import ModelError
 from .actuation import Actuation
@@ -114,6 +116,9 @@ class Simulator:
         self._fs = ElementStates.zeros(nfc, nbl, nsy)
         self._scratch = Scratch.for_model(n, nm, nfc, cm.nl_kind.shape[0])
         self._advance, self._exact = integrator_for(self._args)  # the kernel of this element set
+        # their compiled entry points, resolved at the first step (jit_cache.entry_point)
+        self._advance_call: Any = None
+        self._outputs_call: Any = None
         self.actuation = Actuation(cm)
         # mode switches located so far, by kind: mesh contact, clutch-damper stage, clutch-damper
         # direction, backlash / dog contact, slip reaching zero, break-away; substeps at MAX_EVENTS
@@ -231,11 +236,12 @@ class Simulator:
         md = self._md.copy()
         fs = self._fs.copy()
         inp = self._inputs(engine, u)
-        n_events = self._advance(
-            y, md, fs, self.substeps_per_step, self.substep_s, self.substeps_per_step * self.substep_s,  # step_s: n h
-            self.substeps_per_step // ns, self._exact, inp, self._args, self._scratch, disp, vel, acc, force,
-            self.event_counts,
-        )  # fmt: skip
+        args = (y, md, fs, self.substeps_per_step, self.substep_s, self.substeps_per_step * self.substep_s,  # step_s: n h
+                self.substeps_per_step // ns, self._exact, inp, self._args, self._scratch, disp, vel, acc, force,
+                self.event_counts)  # fmt: skip
+        if self._advance_call is None:
+            self._advance_call = entry_point(self._advance, args)
+        n_events = self._advance_call(*args)
         n = cm.n_bodies
         if not (np.all(np.isfinite(y)) and np.abs(y[n:]).max(initial=0.0) <= self.speed_limit_rad_s):
             self.actuation.u = u_prev
@@ -243,7 +249,10 @@ class Simulator:
         ncp = len(cm.coupling_names)
         torque = np.empty(ncp)
         loss = np.empty(ncp)
-        coupling_outputs(y, md, fs, inp, self._args, self._scratch, self._cmap, torque, loss)
+        args = (y, md, fs, inp, self._args, self._scratch, self._cmap, torque, loss)
+        if self._outputs_call is None:
+            self._outputs_call = entry_point(coupling_outputs, args)
+        self._outputs_call(*args)
         self._y[:] = y
         for a, b in zip(self._md, md):
             a[:] = b
