@@ -16,14 +16,14 @@ that start at t_k, t_(k+1) for the state at the end of step k and /clock), so
 ``indices`` and ``report`` cannot tell the two apart, and lockstep ROS runs can be checked
 against this one value by value. Ctrl-C finalizes the bag with the steps done so far. The messages
 are built and written by one background thread (``bag.background``), in order, while the next
-step integrates with the GIL released.
+step integrates with the GIL released; a step's messages are handed over in one piece.
 """
 
 from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -120,16 +120,26 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                                                               sim.samples_per_step, housing.frf.name)
                           if housing is not None else None)
 
-        def _downstream_messages(k: int, t_ns: int, out_k: Any) -> list[tuple[str, int, Any]]:
-            """Bearing forces (driveline_integrator node) and housing acceleration (housing_estimator)."""
-            msgs, forces = [], None
+        def _step_messages(k: int, ex: Any, cmd: Any, out_k: Any) -> Iterator[tuple[str, int, bytes]]:
+            """The messages of step k in the order the nodes publish them, each built when the
+            previous one is written (a failure leaves the earlier ones of the step in the bag)."""
+            t_ns, end_ns = k * step_ns, (k + 1) * step_ns  # the state's values are those at the end of the step
+            yield "/engine/excitation", t_ns, encode_excitation(k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm,
+                                                                ex.phase_rad)
+            yield "/tcu/command", t_ns, encode_command(
+                k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa, cmd.clutch_names,
+                cmd.clutch_capacity_nm, cmd.sleeve_names, cmd.sleeve_position_m)
+            yield "/driveline/state", end_ns, encode_state(
+                k, end_ns, out_k.time_s, out_k.angle_rad, out_k.speed_rad_s, out_k.coupling_torque_nm,
+                out_k.coupling_loss_power_w, out_k.mesh_displacement_m, out_k.mesh_velocity_m_s,
+                out_k.mesh_acceleration_m_s2, out_k.mesh_force_n)
+            yield "/clock", end_ns, encode_clock(end_ns)  # the newest state's time
+            forces = None  # bearing forces (driveline_integrator node), housing acceleration (housing_estimator)
             if bmap is not None:
                 forces = step_bearing_forces(bmap, model.coupling_names, out_k)
-                msgs.append(("/driveline/bearing_forces", t_ns, encode_bearings(k, t_ns, forces)))
+                yield "/driveline/bearing_forces", t_ns, encode_bearings(k, t_ns, forces)
             if housing is not None:
-                acc = housing.process(out_k.mesh_force_n, forces)
-                msgs.append(("/housing/acceleration", t_ns, encode_housing(k, t_ns, acc)))
-            return msgs
+                yield "/housing/acceleration", t_ns, encode_housing(k, t_ns, housing.process(out_k.mesh_force_n, forces))
 
         try:
             for k in range(n_steps):
@@ -138,21 +148,9 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
                 ex = scenario.engine_input(step=k, time_s=t_s)
                 cmd = command_at(k, t_s)
                 out_k = sim.step(ex, cmd)  # first: a step that fails leaves no message of it in the bag
-                end_ns = t_ns + step_ns  # the state's values are those at the end of the step
-                bg.submit(k, "/engine/excitation", t_ns, encode_excitation,
-                          k, t_ns, ex.mean_torque_nm, ex.order, ex.amplitude_nm, ex.phase_rad)
-                bg.submit(k, "/tcu/command", t_ns, encode_command,
-                          k, t_ns, cmd.engine_torque_request_nm, cmd.throttle, cmd.brake_pressure_pa,
-                          cmd.clutch_names, cmd.clutch_capacity_nm, cmd.sleeve_names, cmd.sleeve_position_m)
                 if loop is not None:
                     loop.observe(out_k)
-                bg.submit(k, "/driveline/state", end_ns, encode_state,
-                          k, end_ns, out_k.time_s, out_k.angle_rad, out_k.speed_rad_s, out_k.coupling_torque_nm,
-                          out_k.coupling_loss_power_w, out_k.mesh_displacement_m, out_k.mesh_velocity_m_s,
-                          out_k.mesh_acceleration_m_s2, out_k.mesh_force_n)
-                bg.submit(k, "/clock", end_ns, encode_clock, end_ns)  # the newest state's time
-                if bmap is not None or housing is not None:  # in the writer thread too: in order, after the state
-                    bg.submit_many(k, _downstream_messages, k, t_ns, out_k)
+                bg.submit_many(k, _step_messages, k, ex, cmd, out_k)  # one hand-over per step (issue 13)
                 done = k + 1
                 if progress is not None:
                     progress(done, n_steps)

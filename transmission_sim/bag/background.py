@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import queue
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 from transmission_sim.bag.writer import BagWriter
@@ -51,10 +51,11 @@ class BackgroundWriter:
         self._raise_pending()
         self._queue.put((step, topic, log_time_ns, build, args))
 
-    def submit_many(self, step: int, make: Callable[..., list[tuple[str, int, Any]]], *args: Any) -> None:
-        """Queue ``make(*args)``, run in the thread, which returns ``[(topic, log time, message)]``
-        to write in that order (work whose state must advance in step order, like the housing
-        estimator's convolution).
+    def submit_many(self, step: int, make: Callable[..., Iterable[tuple[str, int, Any]]], *args: Any) -> None:
+        """Queue ``make(*args)``, run in the thread, which returns or yields ``(topic, log time,
+        message)`` to write in that order (a step's messages in one hand-over; work whose state must
+        advance in step order, like the housing estimator's convolution). A generator's messages
+        are written as they come, so one that fails leaves those before it written.
 
         Raises:
             Exception: The error of an earlier message that failed in the thread.
