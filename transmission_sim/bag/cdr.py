@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import struct
 
-__all__ = ["stamp_ns", "step"]
+__all__ = ["stamp_ns", "step", "step_and_rest"]
 
 _NS = 1_000_000_000
 _TIME = struct.Struct("<iI")
@@ -34,6 +34,13 @@ def stamp_ns(data: bytes) -> int | None:
 
 def step(data: bytes) -> int | None:
     """``step`` of a msg_defs message (the uint64 after the Header); None unless little-endian CDR."""
+    found = step_and_rest(data)
+    return None if found is None else found[0]
+
+
+def step_and_rest(data: bytes) -> tuple[int, bytes] | None:
+    """``step`` of a msg_defs message and the bytes after it (every field but the Header and the
+    step: equal rests are equal messages up to stamp and step); None unless little-endian CDR."""
     if not _little_endian(data) or len(data) < _FRAME_ID_AT + 4:
         return None
     (n,) = _U32.unpack_from(data, _FRAME_ID_AT)  # frame_id: uint32 length (with the NUL), bytes
@@ -41,4 +48,4 @@ def step(data: bytes) -> int | None:
     offset += (-(offset - 4)) % 8  # uint64 aligned to 8 after the encapsulation header
     if len(data) < offset + 8:
         return None
-    return int(_U64.unpack_from(data, offset)[0])
+    return int(_U64.unpack_from(data, offset)[0]), data[offset + 8 :]

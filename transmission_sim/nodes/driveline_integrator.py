@@ -57,7 +57,7 @@ import os
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -87,6 +87,13 @@ GC_FULL_EVERY = 20
 GC_SLACK_S = 0.0005
 """... but only when the next deadline is at least this far away (s)."""
 
+
+
+class Held(NamedTuple):
+    """An input message as the integrator holds it: its step and its model input (EngineInput or TcuInput)."""
+
+    step: int
+    value: Any
 
 
 def _name_pid(item: str) -> tuple[str, int]:
@@ -135,8 +142,9 @@ class DrivelineIntegrator(Node):
         self.n_steps = int(round(run.duration_s / run.exchange_step_s))
         self.timeout_s = float(run.lockstep_timeout_s)
 
-        self.excitation: dict[int, Any] = {}
-        self.command: dict[int, Any] = {}
+        self.excitation: dict[int, Held] = {}  # step -> EngineInput of that step
+        self.command: dict[int, Held] = {}  # step -> TcuInput of that step
+        self._last_input: dict[str, tuple[bytes, Any]] = {}  # topic -> (message after its step, input)
         self.external_tcu = self.scenario.tcu.kind == "external"
         self.housing_done = -1
         self.arrival = {"/engine/excitation": 0.0, "/tcu/command": 0.0}  # monotonic time of the newest input
@@ -166,25 +174,35 @@ class DrivelineIntegrator(Node):
 
     # callbacks take one argument (EventsExecutor, rclpy 7.1.6)
     def _on_excitation(self, data: bytes) -> None:
-        msg = self._decode("/engine/excitation", data)
-        if msg is not None:
-            self.excitation[int(msg.step)] = msg
+        held = self._decode("/engine/excitation", data, convert.engine_input)
+        if held is not None:
+            self.excitation[held.step] = held
             self.arrival["/engine/excitation"] = time.monotonic()
 
     def _on_command(self, data: bytes) -> None:
-        msg = self._decode("/tcu/command", data)
-        if msg is not None:
-            self.command[int(msg.step)] = msg
+        held = self._decode("/tcu/command", data, convert.tcu_input)
+        if held is not None:
+            self.command[held.step] = held
             self.arrival["/tcu/command"] = time.monotonic()
 
-    def _decode(self, topic: str, data: bytes) -> Any:
-        """The rosbags message of a raw ``topic`` message; None (logged, dropped) if it does not decode."""
+    def _decode(self, topic: str, data: bytes, to_input: Any) -> Held | None:
+        """The step and model input of a raw ``topic`` message, decoded (rosbags) and converted only
+        when its fields after the step differ from the previous message's (a replayed command or a
+        steady excitation repeats them step after step); None (logged, dropped) if it does not decode."""
+        found = cdr.step_and_rest(data)
+        last = self._last_input.get(topic)
+        if found is not None and last is not None and found[1] == last[0]:
+            return Held(found[0], last[1])
         try:
-            return typestore().deserialize_cdr(data, TOPICS[topic])
+            msg = typestore().deserialize_cdr(data, TOPICS[topic])
+            value = to_input(msg)
         except Exception as err:  # a foreign publisher's malformed message: the step waits, then times out naming it
             self.get_logger().error(f"{topic}: dropped a message of {len(data)} bytes that does not decode as "
                                     f"{TOPICS[topic]}: {err}")
             return None
+        if found is not None:
+            self._last_input[topic] = (found[1], value)
+        return Held(int(msg.step), value)
 
     def _on_housing(self, data: bytes) -> None:
         step = cdr.step(data)
@@ -280,12 +298,12 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
     log.info(f"{node.mode} done: {json.dumps(summary)}")
 
 
-def _integrate(node: DrivelineIntegrator, k: int, ex_msg: Any, cmd_msg: Any) -> None:
+def _integrate(node: DrivelineIntegrator, k: int, ex_held: Held, cmd_held: Held) -> None:
     """One step; a /tcu/command the model refuses (bad capacity, sleeve out of travel, ...) is logged
     with its field and step, counted, and the step runs on the last accepted command."""
-    ex = convert.engine_input(ex_msg)
+    ex = ex_held.value
     try:
-        out = node.sim.step(ex, convert.tcu_input(cmd_msg))
+        out = node.sim.step(ex, cmd_held.value)
     except ModelError as err:
         if err.file != "TcuCommand":
             raise
@@ -453,7 +471,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     # step 0 is a handshake: its inputs are awaited as in lockstep, then the wall clock takes over
     node.request_pub.publish(node.encode_clock(0))
     if node.external_tcu:  # hold the scenario's command until the external TCU speaks
-        node.command.setdefault(0, convert.tcu_command_msg(TcuCommand, 0, 0, node.scenario.tcu.command))
+        node.command.setdefault(0, Held(0, node.scenario.tcu.command))
     node.wait_for(executor, 0)
     if stop.is_set:
         return {"steps": 0, "sim_time_s": 0.0, "wall_time_s": 0.0, "real_time_factor": 0.0}
@@ -486,7 +504,7 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             msg = take_input(queue, k, any_step=external)
             if msg is not None:
                 held[topic] = msg
-            if int(held[topic].step) < (k - 1 if external else k):
+            if held[topic].step < (k - 1 if external else k):
                 late[topic] += 1
             if now - node.arrival[topic] > 1.0:
                 silent.add(topic)
