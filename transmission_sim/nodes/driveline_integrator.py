@@ -71,7 +71,7 @@ from transmission_sim.nodes import convert
 from transmission_sim.nodes.clock_source import INPUT_REQUEST_TOPIC
 from transmission_sim.nodes.diagnostics import diagnostic_array
 from transmission_sim.nodes.proc_stat import CpuWindow
-from transmission_sim.nodes.pacing import POLICIES, RealtimePacer, take_input
+from transmission_sim.nodes.pacing import POLICIES, REALTIME_REQUEST_EVERY, RealtimePacer, take_input
 from transmission_sim.nodes.qos import DIAGNOSTICS_QOS, STEP_QOS
 from transmission_sim.nodes.runtime import (LockstepTimeout, StopFlag, load_node_scenario, missing_endpoints,
                                             run_node, spin_until)
@@ -497,7 +497,8 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
         now = time.monotonic()
         pacer.begin_step(k, now)
         if k > 0:
-            node.request_pub.publish(node.encode_clock(k * node.step_ns))
+            if k % REALTIME_REQUEST_EVERY == 0:
+                node.request_pub.publish(node.encode_clock(k * node.step_ns))
             _publish_clock(node, k)  # up to state k - 1, the newest published, once acknowledged
         for topic, queue in (("/engine/excitation", node.excitation), ("/tcu/command", node.command)):
             external = topic == "/tcu/command" and node.external_tcu

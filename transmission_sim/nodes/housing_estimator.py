@@ -49,6 +49,7 @@ class HousingEstimatorNode(Node):
         self.needs = (("/driveline/state",) if self.housing.needs_mesh_forces else ()) + (
             ("/driveline/bearing_forces",) if self.housing.needs_bearing_forces else ())
         self.received = 0
+        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)  # runtime.spin_batched
         self.parts: dict[int, dict[str, Any]] = {}  # step -> what has arrived of it
         self.complete: list[tuple[int, int, np.ndarray, np.ndarray | None]] = []  # (step, stamp ns, mesh, bearings)
         self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,
@@ -112,7 +113,7 @@ class HousingEstimatorNode(Node):
 
 
 def loop(node: HousingEstimatorNode, executor: Any, stop: StopFlag) -> None:
-    spin_batched(executor, stop, lambda: node.received, after=node.flush)
+    spin_batched(executor, stop, lambda: node.received, pause_s=node.batch_pause_s, after=node.flush)
     drain(executor, lambda: node.received)  # steps that arrived before a stop are still estimated and sent
     node.flush(force=True)
     print(f"housing_estimator: stopped after {node.received} inputs", flush=True)

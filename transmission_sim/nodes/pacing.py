@@ -26,14 +26,32 @@ DEFAULT_RT_PRIORITY = 50
 other four processes take its core often enough to make most 1 ms steps late on 2 CPUs
 (benchmark realtime, default scenario: overruns 73 % at priority 0)."""
 
-REALTIME_LEAD_STEPS = 20
-"""Realtime: the schedule-driven sources publish this many steps ahead of /clock (20 ms at 1 ms), more
-than their batching pause plus the DDS hop, so that step k finds its own inputs."""
+REALTIME_REQUEST_EVERY = 10
+"""Realtime: the integrator asks for inputs every this many steps, not every step: each request
+makes a source publish the steps up to ``REALTIME_LEAD_STEPS`` ahead of it, so a source wakes once
+per 10 steps and publishes 10 messages (a wake-up per step cost each source about 0.2 ms of CPU per
+1 ms step, issue 13)."""
+
+REALTIME_LEAD_STEPS = 30
+"""Realtime: the schedule-driven sources publish this many steps ahead of the request (30 ms at 1 ms),
+more than the request interval plus their batching pause plus the DDS hop, so that step k finds
+its own inputs."""
 
 
 def realtime_source_parameters() -> dict[str, float | int]:
     """ROS parameters of engine_excitation and tcu_replay in a realtime run (launcher and launch file)."""
     return {"batch_pause_s": 0.001, "lead_steps": REALTIME_LEAD_STEPS}
+
+
+REALTIME_SINK_PAUSE_S = 0.005
+"""Realtime: the housing estimator and the recorder gather 5 ms of messages per wake-up
+(``runtime.spin_batched``; 2 ms in lockstep); the integrator's ``housing_window`` of 50 steps
+covers the housing estimator's lag."""
+
+
+def realtime_sink_parameters() -> dict[str, float | int]:
+    """ROS parameters of the housing estimator and the recorder in a realtime run."""
+    return {"batch_pause_s": REALTIME_SINK_PAUSE_S}
 
 
 Policy = Literal["catch_up", "drop"]

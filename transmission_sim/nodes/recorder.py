@@ -49,6 +49,7 @@ class Recorder(Node):
         super().__init__("recorder")
         path = str(self.declare_parameter("bag", "").value)
         self.final_step = int(self.declare_parameter("final_step", -1).value)
+        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)  # runtime.spin_batched
         self.final_clock_ns = int(self.declare_parameter("final_clock_ns", -1).value)  # -1: not awaited
         self.newest_clock_ns = -1
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
@@ -105,7 +106,7 @@ class Recorder(Node):
 def loop(node: Recorder, executor: Any, stop: StopFlag) -> None:
     end = "recorder failed"
     try:
-        spin_batched(executor, stop, lambda: node.received, done=node.complete)
+        spin_batched(executor, stop, lambda: node.received, pause_s=node.batch_pause_s, done=node.complete)
         # drain what is already queued (e.g. diagnostics) before closing
         for _ in range(5):
             executor.spin_once(timeout_sec=0.01)
