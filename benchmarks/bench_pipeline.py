@@ -21,8 +21,8 @@ Floors (issue 13): simulate RTF >= 0.5 x kernel RTF, lockstep RTF >= 0.5 x simul
 0.7 x), for the default and the DCT upshift; the closed loop is reported.
 
 Per node, the steady CPU per step of every lockstep run, from the integrator's /diagnostics in
-its bag (``cpu_per_step_ms <node>`` over one-second windows from /proc, the first window dropped:
-start-up, imports and DDS discovery are not per-step costs).
+its bag (``cpu_per_step_ms <node>`` over one-second windows from /proc, counted from the first
+step: start-up, imports and DDS discovery are not per-step costs).
 
 Then the realtime node set (issue 13's HIL case): ``dct_upshift_1_to_4`` at 1 ms for 60 s (10 s
 with ``--quick``; the TCU log's last command is held past its 6.48 s), every node in its own
@@ -119,7 +119,8 @@ def lockstep_rtf(path: Path, scn, overrides: dict, tmp: Path, domain_id: int | N
 
 
 def steady_cpu_ms(bag: Path) -> dict[str, float]:
-    """Mean CPU per step (ms) of each node over the integrator's /diagnostics windows but the first."""
+    """Mean CPU per step (ms) of each node over the integrator's /diagnostics windows (its CPU window
+    starts at the first step, so none of them holds the start-up)."""
     from transmission_sim.bag import BagReader
 
     windows: dict[str, list[float]] = {}
@@ -131,7 +132,7 @@ def steady_cpu_ms(bag: Path) -> dict[str, float]:
                 for kv in status.values:
                     if kv.key.startswith("cpu_per_step_ms "):
                         windows.setdefault(kv.key.split(" ", 1)[1], []).append(float(kv.value))
-    return {n: sum(v[1:]) / len(v[1:]) for n, v in windows.items() if len(v) > 1}
+    return {n: sum(v) / len(v) for n, v in windows.items() if v}
 
 
 REALTIME = ("dct_upshift_1_to_4", 60.0)

@@ -37,7 +37,7 @@ import yaml
 
 from transmission_sim.bag.run_end import COMPLETE, RUN_END_KEY, STEPS_RECORDED_KEY
 from transmission_sim.nodes.dds_profile import apply_localhost_profile
-from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_sink_parameters, realtime_source_parameters
+from transmission_sim.nodes.pacing import DEFAULT_RT_PRIORITY, realtime_source_parameters
 from transmission_sim.nodes.proc_stat import cpu_time_s, peak_rss_mb, proc_stat
 from transmission_sim.simulate import run_metadata, run_topics
 
@@ -201,8 +201,6 @@ def node_parameters(scenario_path: Path, scenario: Any, overrides: dict[str, Any
     if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of the request (nodes/clock_source.py)
         extra["engine_excitation"] = realtime_source_parameters()
         extra["tcu_replay"] = realtime_source_parameters()
-        for sink in ("recorder", "housing_estimator"):
-            extra[sink] = extra.get(sink, {}) | realtime_sink_parameters()
     return {name: common | extra.get(name, {}) for name in node_set(scenario)}
 
 

@@ -49,7 +49,9 @@ class HousingEstimatorNode(Node):
         self.needs = (("/driveline/state",) if self.housing.needs_mesh_forces else ()) + (
             ("/driveline/bearing_forces",) if self.housing.needs_bearing_forces else ())
         self.received = 0
-        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)  # runtime.spin_batched
+        # runtime.spin_batched: 5 ms of messages per wake-up (2 ms cost about 0.1 ms of CPU per 1 ms step
+        # more, issue 13); the integrator's housing_window of 50 steps covers the housing estimator's lag
+        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.005).value)
         self.parts: dict[int, dict[str, Any]] = {}  # step -> what has arrived of it
         self.complete: list[tuple[int, int, np.ndarray, np.ndarray | None]] = []  # (step, stamp ns, mesh, bearings)
         self.out = HeldPublisher(self, HousingAcceleration, "/housing/acceleration", STEP_QOS,

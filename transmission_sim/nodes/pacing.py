@@ -43,17 +43,6 @@ def realtime_source_parameters() -> dict[str, float | int]:
     return {"batch_pause_s": 0.001, "lead_steps": REALTIME_LEAD_STEPS}
 
 
-REALTIME_SINK_PAUSE_S = 0.005
-"""Realtime: the housing estimator and the recorder gather 5 ms of messages per wake-up
-(``runtime.spin_batched``; 2 ms in lockstep); the integrator's ``housing_window`` of 50 steps
-covers the housing estimator's lag."""
-
-
-def realtime_sink_parameters() -> dict[str, float | int]:
-    """ROS parameters of the housing estimator and the recorder in a realtime run."""
-    return {"batch_pause_s": REALTIME_SINK_PAUSE_S}
-
-
 Policy = Literal["catch_up", "drop"]
 POLICIES = ("catch_up", "drop")
 

@@ -49,7 +49,9 @@ class Recorder(Node):
         super().__init__("recorder")
         path = str(self.declare_parameter("bag", "").value)
         self.final_step = int(self.declare_parameter("final_step", -1).value)
-        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.002).value)  # runtime.spin_batched
+        # runtime.spin_batched: 5 ms of messages per wake-up (2 ms cost about 0.05 ms of CPU per 1 ms step
+        # more, issue 13); nothing waits for the recorder's callbacks (DDS acknowledges on receipt)
+        self.batch_pause_s = float(self.declare_parameter("batch_pause_s", 0.005).value)
         self.final_clock_ns = int(self.declare_parameter("final_clock_ns", -1).value)  # -1: not awaited
         self.newest_clock_ns = -1
         complete = str(self.declare_parameter("complete_topics", "/driveline/state").value)
