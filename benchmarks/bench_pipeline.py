@@ -4,10 +4,10 @@ For each scenario (the default ``mt_rattle_3rd_vehicle_950rpm``, ``dct_upshift_1
 closed-loop ``dct_closed_loop``), back to back on the same machine:
 
 - **kernel**: ``Simulator.step`` over the scenario's own engine and TCU inputs (computed ahead,
-  nothing recorded); also the time inside the compiled ``advance`` alone;
+  nothing recorded), best of two; also the time inside the compiled ``advance`` alone;
 - **simulate**: the offline ``simulate`` command's loop into a bag (recording on), best of two;
 - **lockstep**: every node in its own process (``launcher.run_nodes``), recording on; the
-  integrator's stepping loop gives the real-time factor.
+  integrator's stepping loop gives the real-time factor, best of two.
 
 The shares of ``simulate`` are measured apart with the same inputs (no profiler: cProfile
 inflates Python-call-heavy code several-fold and put the bag writer at twice its real share):
@@ -181,10 +181,15 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
         overrides = {"run.duration_s": duration}
         scn = load_scenario(path, overrides=overrides)
         with tempfile.TemporaryDirectory(prefix="tsim_bench_pipeline_") as tmp:
-            k = kernel(scn)
+            k = min((kernel(scn) for _ in range(2)), key=lambda r: r["step_s"])  # best of two, as simulate
             s = simulate_rtf(scn, Path(tmp))
-            ls = lockstep_rtf(path, scn, overrides, Path(tmp), domain_id)
-            ls["cpu_per_step_ms"] = steady_cpu_ms(Path(tmp) / "ros")
+            runs = []
+            for i in range(2):  # best of two: a lockstep run moves by 20-30 % from one run to the next here
+                shutil.rmtree(Path(tmp) / "ros", ignore_errors=True)
+                runs.append(lockstep_rtf(path, scn, overrides, Path(tmp), domain_id))
+                runs[-1]["cpu_per_step_ms"] = steady_cpu_ms(Path(tmp) / "ros")
+            ls = max(runs, key=lambda r: r["rtf"])
+            ls["rtfs"] = [r["rtf"] for r in runs]
         shares = {"Simulator.step": k["step_s"] / s["wall_s"], "housing + bearing forces": k["housing_s"] / s["wall_s"]}
         shares["bag and the rest of the loop"] = max(0.0, 1.0 - sum(shares.values()))
         d = {"scenario": name, "duration_s": duration, "kernel": k, "simulate": s, "lockstep": ls,
