@@ -4,11 +4,12 @@
 - :mod:`.writer`: :class:`BagWriter` (metadata.yaml v9 + one zstd-chunked ``.mcap``).
 - :mod:`.reader`: :class:`BagReader`.
 - :mod:`.builders`: pure builders of rosbags message objects from plain values.
+- :mod:`.encoders`: fixed-layout CDR encoders (and readers) of the high-rate messages, from arrays.
 - :mod:`.cdr`: the stamp and the step read straight from serialized messages.
 - :mod:`.errors`: :class:`BagError`, the only error raised here.
 """
 
-from transmission_sim.bag import builders, cdr
+from transmission_sim.bag import builders, cdr, encoders
 from transmission_sim.bag.errors import BagError
 from transmission_sim.bag.reader import BagReader
 from transmission_sim.bag.typestore import (
@@ -33,6 +34,7 @@ __all__ = [
     "BagWriter",
     "builders",
     "cdr",
+    "encoders",
     "find_msg_dir",
     "message_definition",
     "type_hash",
