@@ -71,6 +71,31 @@ def _mac(fdl, base, kern, p0, p1, k0, k1, acc):  # pragma: no cover - numba
             acc[k, o] += s
 
 
+def _rfft(x: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``np.fft.rfft(x, axis=1, out=out)`` for an even length (``2 L``): numpy's own pocketfft
+    ufunc, called as ``np.fft.rfft`` calls it (factor 1), without its per-call Python (about
+    10 us of a 12 us call on these blocks, issue 13); the same bits."""
+    return _RFFT_EVEN(x, 1, axes=[(1,), (), (1,)], out=out)
+
+
+def _irfft(a: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``np.fft.irfft(a, out.shape[0], axis=0, out=out)``: the ufunc with numpy's backward
+    normalisation 1 / n, as numpy computes it."""
+    return _IRFFT(a, np.reciprocal(out.shape[0], dtype=np.float64), axes=[(0,), (), (0,)], out=out)
+
+
+try:  # numpy >= 2.0 (requirements.txt pins 2.4.6)
+    from numpy.fft import _pocketfft_umath
+
+    _RFFT_EVEN, _IRFFT = _pocketfft_umath.rfft_n_even, _pocketfft_umath.irfft
+except (ImportError, AttributeError):  # pragma: no cover - another numpy: its public functions
+    def _RFFT_EVEN(x, fct, axes, out):  # noqa: N802, ARG001 - the ufunc's signature
+        return np.fft.rfft(x, axis=1, out=out)
+
+    def _IRFFT(a, fct, axes, out):  # noqa: N802, ARG001
+        return np.fft.irfft(a, out.shape[0], axis=0, out=out)
+
+
 def partition_plan(taps: int, first_block: int, ratio: int = 4, max_block: int = 1280) -> list[tuple[int, int]]:
     """Stages ``[(block L_s, partitions P_s), ...]`` covering taps ``first_block - 1 .. taps - 1``.
 
@@ -112,6 +137,8 @@ class _Stage:
         self.pos = 0  # fdl[:, pos + p] = X_{m-p}
         self.acc = np.zeros((block + 1, n_out), dtype=complex)  # Y of the block in progress
         self.done_bins = 0  # bins of the p >= 1 products already in acc
+        self.spec = np.empty((n_in, block + 1), dtype=complex)  # rfft output of a completed block
+        self.block_out = np.empty((2 * block, n_out))  # irfft output
 
     def reset(self) -> None:
         self.fdl[:] = 0.0
@@ -209,12 +236,12 @@ class PartitionedConvolver:
             return
         r = self._r_in
         start = (n1 - 2 * L) % r
-        spec = np.fft.rfft(self._x[:, start : start + 2 * L], axis=1)  # X_m: (n_in, L+1)
+        spec = _rfft(self._x[:, start : start + 2 * L], s.spec)  # X_m: (n_in, L+1)
         s.pos = nxt
         s.fdl[:, nxt] = spec.T
         s.fdl[:, nxt + s.parts] = spec.T
         _mac(s.fdl, nxt, s.kern, 0, 1, 0, L + 1, s.acc)
-        block_out = np.fft.irfft(s.acc, 2 * L, axis=0)[L:]  # (L, n_out): outputs n1 - L + a_s ...
+        block_out = _irfft(s.acc, s.block_out)[L:]  # (L, n_out): outputs n1 - L + a_s ...
         s.acc[:] = 0.0
         s.done_bins = 0
         j = (n1 - L + s.offset) % self._r_out
