@@ -87,9 +87,10 @@ class FixedLayout:
         self.template: bytes = bytes(self._buf)
         """The message with every number zero."""
         del self._buf
-        edges = sorted((offset, offset + 8 * n if st is None else offset + st.size) for offset, n, st in self.slots.values())
-        self._fixed_spans = [(a, b) for a, b in zip([0] + [e for _, e in edges], [o for o, _ in edges] + [len(self.template)])
-                             if b > a]
+        numbers = sorted((offset, offset + (8 * n if st is None else st.size)) for offset, n, st in self.slots.values())
+        starts = [0] + [end for _, end in numbers]
+        ends = [begin for begin, _ in numbers] + [len(self.template)]
+        self._fixed_spans = [(a, b) for a, b in zip(starts, ends) if b > a]
         """Byte ranges no number is written into: the encapsulation, strings, counts, padding."""
 
     def matches(self, data: bytes) -> bool:
