@@ -59,8 +59,9 @@ def entry_point(dispatcher, args: tuple):
     """The compiled function of ``dispatcher`` for the types of ``args`` (compiled, or loaded from the
     cache, on first use), to be called with arguments of exactly those types.
 
-    A call through the dispatcher types every argument first: for the kernels' ~60 arrays in named
-    tuples that is 12.6 us of a 3.8 us call of ``coupling_outputs`` (issue 13). :class:`Simulator`
+    A call through the dispatcher types every argument first: with the kernels' ~60 arrays in named
+    tuples a call of ``coupling_outputs`` took 12.6 us that way and 3.8 us through its compiled
+    function (issue 13). :class:`Simulator`
     resolves its two kernels once and passes them arrays it owns, whose types never change."""
     key = tuple(dispatcher.typeof_pyval(a) for a in args)
     if key not in dispatcher.overloads:
