@@ -111,9 +111,7 @@ def simulate(scenario: Any, out: Path, progress: Callable[[int, int], None] | No
         # CDR straight from the arrays (bag.encoders): the bytes rosbags would write for these messages
         encode_excitation, encode_command = encoders.EngineExcitationEncoder(), encoders.TcuCommandEncoder()
         encode_clock = encoders.ClockEncoder()
-        encode_state = encoders.DrivelineStateEncoder(
-            model.body_names, model.coupling_names, model.mesh_names, model.mesh_half_backlash_m,
-            model.mesh_output_base_radius_m, sim.sample_period_s, sim.samples_per_step)
+        encode_state = encoders.DrivelineStateEncoder.of_model(model, sim.sample_period_s, sim.samples_per_step)
         encode_bearings = (encoders.BearingForcesEncoder(bmap.bearing_names, sim.sample_period_s, sim.samples_per_step)
                            if bmap is not None else None)
         encode_housing = (encoders.HousingAccelerationEncoder(housing.estimator.output_names, sample_period_s,

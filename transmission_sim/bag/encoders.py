@@ -285,6 +285,13 @@ class DrivelineStateEncoder(_FixedEncoder):
             "mesh_half_backlash_m": mesh_half_backlash_m, "mesh_output_base_radius_m": mesh_output_base_radius_m,
             "sample_period_s": float(sample_period_s), "samples_per_step": ns})
 
+    @classmethod
+    def of_model(cls, model: Any, sample_period_s: float, samples_per_step: int) -> DrivelineStateEncoder:
+        """The encoder of a compiled model's states (its body, coupling and mesh names, the mesh
+        backlash and base radii): what the integrator publishes and ``simulate`` records."""
+        return cls(model.body_names, model.coupling_names, model.mesh_names, model.mesh_half_backlash_m,
+                   model.mesh_output_base_radius_m, sample_period_s, samples_per_step)
+
     def __call__(self, step: int, stamp_ns: int, time_s: float, angle_rad: Any, speed_rad_s: Any,
                  coupling_torque_nm: Any, coupling_loss_power_w: Any, mesh_displacement_m: Any,
                  mesh_velocity_m_s: Any, mesh_acceleration_m_s2: Any, mesh_force_n: Any) -> bytes:

@@ -152,9 +152,8 @@ class DrivelineIntegrator(Node):
 
         # high-rate messages go out as CDR bytes from the arrays (bag.encoders, the bytes the bag holds)
         self.encode_clock = encoders.ClockEncoder()
-        self.encode_state = encoders.DrivelineStateEncoder(
-            self.model.body_names, self.model.coupling_names, self.model.mesh_names, self.model.mesh_half_backlash_m,
-            self.model.mesh_output_base_radius_m, self.sim.sample_period_s, self.sim.samples_per_step)
+        self.encode_state = encoders.DrivelineStateEncoder.of_model(self.model, self.sim.sample_period_s,
+                                                                  self.sim.samples_per_step)
         self.encode_bearings = (None if self.bearing_map is None else encoders.BearingForcesEncoder(
             self.bearing_map.bearing_names, self.sim.sample_period_s, self.sim.samples_per_step))
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)

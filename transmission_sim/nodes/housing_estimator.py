@@ -60,12 +60,11 @@ class HousingEstimatorNode(Node):
         # layout (bag.encoders), the output is written the same way
         run = scenario.run
         _, self.samples_per_step = step_counts(run.exchange_step_s, run.substep_s, run.output_rate_hz)
-        self.state_layout = encoders.DrivelineStateEncoder(
-            model.body_names, model.coupling_names, model.mesh_names, model.mesh_half_backlash_m,
-            model.mesh_output_base_radius_m, self.sample_period_s, self.samples_per_step)
         self.encode = encoders.HousingAccelerationEncoder(self.housing.estimator.output_names, self.sample_period_s,
                                                           self.samples_per_step, self.housing.frf.name)
         if "/driveline/state" in self.needs:
+            self.state_layout = encoders.DrivelineStateEncoder.of_model(model, self.sample_period_s,
+                                                                        self.samples_per_step)
             self.sub = self.create_subscription(DrivelineState, "/driveline/state", self._on_state, STEP_QOS, raw=True)
         if "/driveline/bearing_forces" in self.needs:
             self.bearing_layout = encoders.BearingForcesEncoder(self.housing.bearing_map.bearing_names,
