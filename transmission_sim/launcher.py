@@ -174,6 +174,11 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     # caller: the integrator's three publishes per step cost about 0.2 ms each when sent in its own
     # loop (cProfile, DCT). Lockstep DCT all nodes: RTF 0.85 / 0.75 synchronous against 1.01 / 0.81
     # asynchronous (two interleaved pairs). Same samples, same order per topic.
+    # Not synchronous in realtime either, although the five DCT processes at 1 ms used less CPU
+    # so (1.48 / 1.61 CPUs against 1.86 / 1.87, two interleaved pairs, issue 13): a synchronous
+    # writer sends no heartbeat with its samples, so readers acknowledge only at the periodic
+    # heartbeat (3 s), and /clock, sent once the states are acknowledged, lagged by up to 3 s (a
+    # 3 s realtime run of the default scenario took 5.9 s to finish against 3.0 s asynchronous).
     env.setdefault("RMW_FASTRTPS_PUBLICATION_MODE", "ASYNCHRONOUS")
     return env
 
@@ -201,6 +206,8 @@ def node_parameters(scenario_path: Path, scenario: Any, overrides: dict[str, Any
     if realtime:  # scheduled inputs go out REALTIME_LEAD_STEPS ahead of the request (nodes/clock_source.py)
         extra["engine_excitation"] = realtime_source_parameters()
         extra["tcu_replay"] = realtime_source_parameters()
+        if with_housing:  # the integrator follows /housing/acceleration only in lockstep (flow control)
+            extra["housing_estimator"] = {"readers": "recorder"}
     return {name: common | extra.get(name, {}) for name in node_set(scenario)}
 
 

@@ -43,6 +43,7 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
         values = [(kv.key, kv.value) for _, _, msg in reader.messages(["/diagnostics"]) for st in msg.status
                   for kv in st.values]  # fmt: skip
         steps = [m.step for _, _, m in reader.messages(["/driveline/state"])]
+        housing_steps = [m.step for _, _, m in reader.messages(["/housing/acceleration"])]
     keys = {k for k, _ in values}
     assert {"real_time_factor", "overruns", "jitter_p99_ms", "late_inputs /tcu/command"} <= keys
     # /diagnostics: every node's CPU per step and headroom = 1 - CPU per step / period, over the last second
@@ -54,6 +55,9 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
             elif k == f"headroom {node}":
                 assert float(v) == pytest.approx(1.0 - cpu_ms / 4.0, abs=1e-3)  # 4 ms period
     assert steps == list(range(n))
+    # in realtime only the recorder reads /housing/acceleration (the integrator follows it in lockstep
+    # only): the estimator still sends every step, and the bag holds them all
+    assert housing_steps == list(range(n))
     # the settings a paced run depends on, as in effect (issue 16), with the throttling read from /proc
     setup = next(line for line in (tmp_path / "bag" / "logs" / "driveline_integrator.log").read_text().splitlines()
                  if "realtime set-up:" in line)

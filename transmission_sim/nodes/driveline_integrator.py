@@ -2,8 +2,9 @@
 
 Ports
     inputs   /engine/excitation (EngineExcitation, step k), /tcu/command (TcuCommand, step k),
-             /housing/acceleration (flow control only, when ``housing`` is true: the estimator
-             may lag at most ``housing_window`` steps behind)
+             /housing/acceleration (flow control only, in lockstep when ``housing`` is true: the
+             estimator may lag at most ``housing_window`` steps behind; not subscribed in realtime,
+             where no step waits for it)
     outputs  /driveline/input_request (rosgraph_msgs/Clock: start time t_k of a step whose inputs
              are wanted, up to ``lookahead`` steps ahead; nodes/clock_source.py),
              /driveline/state (DrivelineState, step k, stamp t_(k+1): its values are those at the
@@ -29,8 +30,9 @@ the strict one-step-at-a-time exchange; a closed-loop TCU that answers /drivelin
 its command for k+1 works with any lookahead, since step k+1 still waits for that command.
 
 Realtime mode (``mode`` = realtime, the HIL surrogate): step k starts at its absolute deadline
-t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``), its input
-request t_k is published then. The schedule-driven sources publish ahead of it (``lead_steps``,
+t0 + k*dt on the monotonic clock (``nodes.pacing``, late-step policy ``late_policy``); the node
+sleeps until then and runs the executor events queued meanwhile (one wake-up per step, not one per
+input message), and publishes the input request t_k every ``REALTIME_REQUEST_EVERY`` steps. The schedule-driven sources publish ahead of it (``lead_steps``,
 nodes/clock_source.py), so step k uses the message of step k of each, else the newest one before
 it (counted late for that topic); an external TCU's newest command is used whatever its step
 (late when older than step k-1). A topic with nothing for 1 s of wall time is reported silent on
@@ -86,6 +88,8 @@ GC_FULL_EVERY = 20
 """... and every this many times a full collection (objects frozen at the start are never scanned)."""
 GC_SLACK_S = 0.0005
 """... but only when the next deadline is at least this far away (s)."""
+DRAIN_MAX_EVENTS = 200
+"""Realtime: at most this many queued executor events are run at the start of a step."""
 
 
 
@@ -147,6 +151,7 @@ class DrivelineIntegrator(Node):
         self._last_input: dict[str, tuple[bytes, Any]] = {}  # topic -> (message after its step, input)
         self.external_tcu = self.scenario.tcu.kind == "external"
         self.housing_done = -1
+        self.events = 0  # input messages handled (realtime: the drain at a step start stops when none comes)
         self.arrival = {"/engine/excitation": 0.0, "/tcu/command": 0.0}  # monotonic time of the newest input
         self.input_wait_s = 0.0  # wall time spent waiting for inputs (s)
 
@@ -167,18 +172,23 @@ class DrivelineIntegrator(Node):
         self.ex_sub = self.create_subscription(EngineExcitation, "/engine/excitation", self._on_excitation, STEP_QOS,
                                                raw=True)
         self.cmd_sub = self.create_subscription(TcuCommand, "/tcu/command", self._on_command, STEP_QOS, raw=True)
-        # flow control only: raw, so that only the step is read (no deserialization per step)
-        self.housing_sub = self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing,
-                                                    STEP_QOS, raw=True)
+        # flow control only, in lockstep: raw, so that only the step is read (no deserialization per
+        # step). Realtime steps never wait for the estimator, so the subscription would only cost a
+        # delivery per step (issue 13); the recorder alone waits for the last housing message.
+        self.follow_housing = self.expect_housing and self.mode == "lockstep"
+        self.housing_sub = (self.create_subscription(HousingAcceleration, "/housing/acceleration", self._on_housing,
+                                                     STEP_QOS, raw=True) if self.follow_housing else None)
 
     # callbacks take one argument (EventsExecutor, rclpy 7.1.6)
     def _on_excitation(self, data: bytes) -> None:
+        self.events += 1
         held = self._decode("/engine/excitation", data, convert.engine_input)
         if held is not None:
             self.excitation[held.step] = held
             self.arrival["/engine/excitation"] = time.monotonic()
 
     def _on_command(self, data: bytes) -> None:
+        self.events += 1
         held = self._decode("/tcu/command", data, convert.tcu_input)
         if held is not None:
             self.command[held.step] = held
@@ -204,6 +214,7 @@ class DrivelineIntegrator(Node):
         return Held(int(msg.step), value)
 
     def _on_housing(self, data: bytes) -> None:
+        self.events += 1
         step = cdr.step(data)
         if step is not None:
             self.housing_done = max(self.housing_done, step)
@@ -234,7 +245,7 @@ class DrivelineIntegrator(Node):
                            self.bearing_pub.get_subscription_count()))
         if not self.external_tcu:
             checks.append(("/tcu/command", (tcu_node,), "publisher", self.cmd_sub.get_publisher_count()))
-        if self.expect_housing:
+        if self.follow_housing:
             checks.append(("/housing/acceleration", ("housing_estimator",), "publisher",
                            self.housing_sub.get_publisher_count()))
         missing = []
@@ -252,7 +263,7 @@ class DrivelineIntegrator(Node):
             silent.append("/engine/excitation")
         if step not in self.command:
             silent.append("/tcu/command")
-        if self.expect_housing and self.housing_done < step - self.housing_window:
+        if self.follow_housing and self.housing_done < step - self.housing_window:
             silent.append("/housing/acceleration")
         return silent
 
@@ -281,7 +292,7 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
                               + f" after {node.startup_timeout_s:g} s")
     log.info(f"{node.mode} start: {node.n_steps} steps of {node.step_ns} ns")
     summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
-    if node.expect_housing and summary["steps"] == node.n_steps:
+    if node.follow_housing and summary["steps"] == node.n_steps:
         spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
     # published asynchronously (RMW_FASTRTPS_PUBLICATION_MODE, launcher.child_env): a node that
     # exits right after its last publish can take that sample with it (a closed-loop run's recorder
@@ -460,6 +471,18 @@ def platform_rt_settings(locked: str) -> list[str]:
             f"RT throttling {throttle}", f"isolated CPUs {read('/sys/devices/system/cpu/isolated') or 'none'}", locked]
 
 
+def _drain_events(node: DrivelineIntegrator, executor: Any) -> None:
+    """Run the executor's queued events (input messages, parameter services) without waiting:
+    ``spin_once(0)`` runs one queued event, so call it until a call handles no input message (a
+    parameter request ends the drain early; the inputs behind it wait for the next step, they
+    arrive ``REALTIME_LEAD_STEPS`` ahead), at most ``DRAIN_MAX_EVENTS`` times."""
+    for _ in range(DRAIN_MAX_EVENTS):
+        before = node.events
+        executor.spin_once(timeout_sec=0.0)
+        if node.events == before:
+            return
+
+
 def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> dict[str, Any]:
     """Wall-clock paced stepping with held inputs (module docstring); returns the summary counters."""
     _request_realtime(node)
@@ -489,8 +512,11 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
     for k in range(node.n_steps):
         if k % GC_EVERY_STEPS == 0 and pacer.deadline(k) - time.monotonic() > GC_SLACK_S:
             gc.collect(2 if k % (GC_EVERY_STEPS * GC_FULL_EVERY) == 0 else 1)
-        while not stop.is_set and (remaining := pacer.deadline(k) - time.monotonic()) > 0:
-            executor.spin_once(timeout_sec=remaining)  # returns early for each input event
+        # sleep to the deadline, then handle what arrived meanwhile: one wake-up per step, not one per
+        # input message (spin_once with a timeout returns for each event, ~3 per step, issue 13)
+        if (remaining := pacer.deadline(k) - time.monotonic()) > 0:
+            time.sleep(remaining)
+        _drain_events(node, executor)
         if stop.is_set:
             break
         now = time.monotonic()
