@@ -218,3 +218,25 @@ def run(quick: bool, domain_id: int | None = None) -> BenchResult:
     res.text += (f"realtime {rt['scenario']} 1 ms: CPU per step " + ", ".join(
         f"{n} {v:.3f} ms" for n, v in rt["cpu_per_step_ms"].items()) + f" (sum {rt['cpus']:.3f} CPUs)\n")
     return res
+
+
+def main(argv: list[str] | None = None) -> None:
+    """``python benchmarks/bench_pipeline.py --realtime-only SECONDS``: only the realtime row, for a
+    run of that length (interleaved A/B runs of two checkouts; ``make bench`` runs the whole file)."""
+    import argparse
+    import json
+
+    ap = argparse.ArgumentParser(description=main.__doc__)
+    ap.add_argument("--realtime-only", type=float, required=True, metavar="SECONDS")
+    args = ap.parse_args(argv)
+    global REALTIME
+    REALTIME = (REALTIME[0], args.realtime_only)
+    with tempfile.TemporaryDirectory(prefix="tsim_bench_pipeline_rt_") as tmp:
+        data, rows = realtime_cpu(False, Path(tmp), int(os.environ.get("ROS_DOMAIN_ID", "0") or 0) or None)
+    for row in rows:
+        print(f"{row.name}: {row.value:.4g} {row.unit}")
+    print(json.dumps({k: data[k] for k in ("cpus", "cpu_per_step_ms", "late_inputs") if k in data}))
+
+
+if __name__ == "__main__":
+    main()
