@@ -25,6 +25,7 @@ SCENARIOS = ROOT / "config" / "scenarios"
 # scenario -> sim time (s) hashed; None = the scenario's own duration
 RUNS: dict[str, float | None] = {
     "at8_d2_to_d3": None,
+    "at8_d2_to_d3_dte": 0.3,
     "dct_closed_loop": 0.3,
     "dct_downshift_4_to_1": 0.3,
     "dct_rattle_1st": 0.3,
@@ -45,6 +46,7 @@ RUNS: dict[str, float | None] = {
     "mt_rattle_3rd_vehicle_850rpm": 0.2,
     "mt_rattle_3rd_vehicle_950rpm": 0.2,
     "mt_runup_3rd_vehicle": 0.2,
+    "spur_pair_dte": 0.2,
 }
 # variants run with overrides: name -> (shipped scenario, sim time (s), overrides). Smoothed contact
 # takes the plain-RK4 kernel (kernel.advance_plain), which no shipped scenario uses as shipped.

@@ -240,6 +240,15 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_paper(args: argparse.Namespace) -> int:
+    from transmission_sim.paper import write_paper
+
+    out, page, elapsed = write_paper(args.seed, Path(args.out), quick=args.quick)
+    print(f"paper            {out / 'summary.html'}\ncompared         {len(page.comparisons)} results, "
+          f"{len(page.not_reproduced)} not reproduced\nbuilt in         {elapsed:.0f} s")
+    return 0
+
+
 def cmd_bag(args: argparse.Namespace) -> int:
     from transmission_sim.bag.recover import recover
 
@@ -342,6 +351,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr (shown only on a terminal)")
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser("paper", help="one seed paper's reproduced results beside the paper's values (Markdown, HTML)")
+    p.add_argument("seed", choices=["000", "001", "002", "003", "004"], help="seed paper (../shared/seeds/README.md)")
+    p.add_argument("--out", required=True, metavar="DIR", help="page directory (must not exist)")
+    p.add_argument("--quick", action="store_true", help="shortened runs (a smoke test of the page, not its numbers)")
+    p.set_defaults(func=cmd_paper)
     from transmission_sim.sweep.command import add_arguments as add_sweep_arguments
 
     p = sub.add_parser("sweep", help="parameter study: offline runs on all cores or a Dask cluster, resumable")
@@ -361,10 +375,12 @@ def main(argv: list[str] | None = None) -> int:
     from transmission_sim.bag import BagError
     from transmission_sim.model import ModelError
     from transmission_sim.model.housing import HousingError
+    from transmission_sim.paper.core import PaperError
 
     try:
         return int(args.func(args))
-    except (ModelError, BagError, HousingError, AnalysisError, FileExistsError, FileNotFoundError, ValueError) as err:
+    except (ModelError, BagError, HousingError, AnalysisError, PaperError, FileExistsError, FileNotFoundError,
+            ValueError) as err:
         print(f"transmission-sim: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

@@ -10,8 +10,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
-
 from transmission_sim.model import load_scenario, modal_analysis
 
 from .helpers import model
@@ -38,8 +36,7 @@ def _free_subsystems(scenario_path: Path) -> tuple[int, int]:
     """(coordinates left by the locked clutches, rigid degrees of freedom) from the model: n - rank
     of the speed constraints of every element that ties its bodies at the start (stiffness or lock)."""
     scn = load_scenario(scenario_path)
-    doc = yaml.safe_load(Path(scn.model.source_path).read_text())
-    names = [b["name"] for b in doc["bodies"]] if isinstance(doc["bodies"], list) else list(doc["bodies"])
+    names = list(scn.model.body_names)  # as resolved: a scenario's overrides may add bodies (model.bodies+)
     idx = {n: i for i, n in enumerate(names)}
     rows = []
     locks = []
@@ -57,8 +54,11 @@ def _free_subsystems(scenario_path: Path) -> tuple[int, int]:
         t = type(c).TYPE
         if t in ("shaft", "clutch_damper", "torsional_backlash", "dual_mass_flywheel"):
             tie((c.body_a, 1.0), (c.body_b, -1.0))
-        elif t == "gear_mesh":
-            tie((c.body_a, c.base_radius_a_m), (c.body_b, -c.base_radius_b_m))
+        elif t == "gear_mesh":  # delta = r_a th_a - r_b th_b (- x of a support body)
+            tie((c.body_a, c.base_radius_a_m), (c.body_b, -c.base_radius_b_m),
+                *(((c.support_body, -1.0),) if c.support_body else ()))
+        elif t == "mesh_support":  # the support body's spring to the housing
+            tie((c.body, 1.0))
         elif t == "planetary_set":
             for _, a, b, cc, ca, cb, ccc in c.mesh_coefficients():
                 tie((a, ca), (b, cb), (cc, ccc))

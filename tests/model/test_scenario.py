@@ -127,3 +127,15 @@ def test_initial_state_of_the_scenario():
     ini = s.initial_state(cm)
     assert math.isclose(ini.speed_rad_s[0], 950 * math.pi / 30)
     assert ini.angle_rad[0] == 0.0 and np.all(ini.angle_rad[1:] < 0)  # driven side lags under drive torque
+
+
+def test_an_override_ending_in_plus_appends_to_a_list():
+    from transmission_sim.model.overrides import apply_overrides
+
+    raw = {"bodies": [{"name": "a"}], "run": {"x": 1}}
+    out = apply_overrides(raw, {"bodies+": [{"name": "b"}, {"name": "c"}]}, file="<t>")
+    assert [b["name"] for b in out["bodies"]] == ["a", "b", "c"] and [b["name"] for b in raw["bodies"]] == ["a"]
+    with pytest.raises(ModelError, match="appending with '\\+' needs a list at 'run'"):
+        apply_overrides(raw, {"run+": [1]}, file="<t>")
+    with pytest.raises(ModelError, match="and a list value"):
+        apply_overrides(raw, {"bodies+": {"name": "d"}}, file="<t>")

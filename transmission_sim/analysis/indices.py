@@ -33,6 +33,11 @@ driven-gear base radius r_b (m):
   carries the mesh's name (W); NaN when the bag has no such coupling. The total is the mean over
   steps of the sum over all couplings (the system power loss P_d of seed 002 eq. 25 as far as the
   model reports dissipation).
+- **Dynamic transmission error** (003 eq. 7-8, 001 Figures 12-15): ``DTE = r_a*theta_a - r_b*theta_b``
+  per sample (m): the mesh's delta, plus the support displacement of a mesh on a compliant support
+  (``odte.transmission_error_m``); its mean, RMS about the mean (the ODTE) and peak-to-peak (m; um
+  in the text table). Support rows (``<mesh>.support``) have their own row but stay out of the
+  overall rattle index.
 """
 
 from __future__ import annotations
@@ -48,8 +53,10 @@ import numpy as np
 import numpy.typing as npt
 
 from transmission_sim.analysis.errors import AnalysisError
+from transmission_sim.analysis.odte import odte_summary, transmission_error_m
 from transmission_sim.analysis.series import EXCLUDE_KEY, DrivelineSeries, MeshSeries, read_mesh_series
 from transmission_sim.bag.reader import BagReader
+from transmission_sim.model.elements.mesh_support import is_support_row
 
 __all__ = [
     "ImpactCondition",
@@ -192,19 +199,25 @@ class MeshIndices:
     rel_acceleration_ptp_rad_s2: float
     rattle_index_w: float
     power_loss_w: float
+    dte_mean_m: float = math.nan  # transmission error r_a theta_a - r_b theta_b (+ support, odte.py): mean (m)
+    dte_rms_m: float = math.nan   # ... RMS about its mean, the ODTE of 003 eq. 8 (m)
+    dte_ptp_m: float = math.nan   # ... peak-to-peak (m)
 
 
 def _stat(fn: Any, x: FloatArray) -> float:
     return float(fn(x)) if x.size else math.nan
 
 
-def indices_of_mesh(mesh: MeshSeries, power_loss_w: float = math.nan) -> MeshIndices:
+def indices_of_mesh(mesh: MeshSeries, power_loss_w: float = math.nan, dte_m: Any = None) -> MeshIndices:
     """Compute the indices of one mesh series.
 
     Args:
         mesh: The high-rate series.
         power_loss_w: Mean loss power of the mesh coupling (W), NaN if unknown.
+        dte_m: Its transmission error per sample (m, ``odte.transmission_error_m``); default the
+            mesh's own displacement (a rigidly supported mesh).
     """
+    dte = odte_summary(mesh.displacement_m if dte_m is None else dte_m)
     impacts = classify_impacts(mesh.displacement_m, mesh.half_backlash_m)
     ptp = peak_to_peak(mesh.acceleration_m_s2)
     r_out = mesh.output_base_radius_m
@@ -225,6 +238,9 @@ def indices_of_mesh(mesh: MeshSeries, power_loss_w: float = math.nan) -> MeshInd
         rel_acceleration_ptp_rad_s2=ptp / r_out if r_out > 0.0 else math.nan,
         rattle_index_w=rattle_index(mesh.force_n, mesh.velocity_m_s),
         power_loss_w=float(power_loss_w),
+        dte_mean_m=dte.mean_m,
+        dte_rms_m=dte.rms_m,
+        dte_ptp_m=dte.peak_to_peak_m,
     )
 
 
@@ -266,6 +282,7 @@ class IndexTable:
         ("impacts [-]", "{:d}", lambda m: m.impact_count),
         ("acc p-p [m/s^2]", "{:.4g}", lambda m: m.rel_acceleration_ptp_m_s2),
         ("acc p-p [rad/s^2]", "{:.4g}", lambda m: m.rel_acceleration_ptp_rad_s2),
+        ("DTE p-p [um]", "{:.3f}", lambda m: m.dte_ptp_m * 1e6),
         ("RI [W]", "{:.4g}", lambda m: m.rattle_index_w),
         ("P loss [W]", "{:.4g}", lambda m: m.power_loss_w),
     )
@@ -333,8 +350,10 @@ def mesh_indices(series: DrivelineSeries, exclude: Collection[str] = ()) -> Inde
         col = series.coupling_loss_power_w[:, j]
         loss_by_name[name] = float(np.mean(col)) if col.size else math.nan
     meshes = tuple(
-        indices_of_mesh(m, loss_by_name.get(m.name, math.nan)) for m in series.meshes
+        indices_of_mesh(m, loss_by_name.get(m.name, math.nan), transmission_error_m(series, m.name))
+        for m in series.meshes
     )
+    exclude = {*exclude, *(m.name for m in meshes if is_support_row(m.name))}  # a support is no gear mesh
     keep = [j for j, name in enumerate(series.coupling_names) if name not in exclude]
     loss = series.coupling_loss_power_w[:, keep]
     total = float(np.mean(np.sum(loss, axis=1))) if loss.size else math.nan

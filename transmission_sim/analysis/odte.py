@@ -4,7 +4,10 @@
   ``DTE = r_1*theta_1 - r_2*theta_2`` (m). It is the gear mesh's ``delta``, recorded in the bag
   as ``/driveline/state`` ``mesh_displacement_m`` (one sample per substep at
   ``output_rate_hz = 1/substep_s``). It includes the half backlash b on the drive flank
-  (``DTE = b + deflection`` in contact); the ODTE does not depend on that offset.
+  (``DTE = b + deflection`` in contact); the ODTE does not depend on that offset. For a mesh on
+  a compliant support (``mesh_support.py``) the mesh deflects by ``delta = DTE - x``, and the DTE
+  is ``delta`` plus the support's displacement x, the mesh row ``<mesh>.support``
+  (:func:`transmission_error_m`).
 - **ODTE** (003 eq. 8): printed, after text extraction, as ``sqrt(1/N sum (DTE_{i+1} - DTE_i)^2)``.
   Read literally that is the RMS of the step-to-step increment, ``~ dt * RMS(d DTE/dt)``,
   which scales with the time step and is not a displacement amplitude. 003 calls the ODTE "the
@@ -31,7 +34,8 @@ import numpy as np
 import numpy.typing as npt
 
 from transmission_sim.analysis.errors import AnalysisError
-from transmission_sim.analysis.series import read_mesh_series
+from transmission_sim.analysis.series import DrivelineSeries, read_mesh_series
+from transmission_sim.model.elements.mesh_support import is_support_row, support_row_name
 
 __all__ = [
     "OdteSummary",
@@ -41,6 +45,7 @@ __all__ = [
     "odte_peak_to_peak",
     "odte_rms",
     "odte_summary",
+    "transmission_error_m",
 ]
 
 
@@ -114,6 +119,15 @@ def odte_summary(dte_m: npt.ArrayLike) -> OdteSummary:
     )
 
 
+def transmission_error_m(series: DrivelineSeries, mesh: str) -> np.ndarray:
+    """DTE of mesh ``mesh`` per sample (m): its deflection, plus its support's displacement when the
+    run has a ``<mesh>.support`` row (the transmission error in series with the support)."""
+    names = {m.name for m in series.meshes}
+    dte = series.mesh(mesh).displacement_m
+    support = support_row_name(mesh)
+    return dte + series.mesh(support).displacement_m if support in names else dte
+
+
 def odte_from_bag(bag_path: Path | str, mesh: str | None = None, skip_s: float | None = None) -> OdteSummary:
     """ODTE of one mesh of a recorded run (``/driveline/state`` ``mesh_displacement_m``).
 
@@ -127,8 +141,8 @@ def odte_from_bag(bag_path: Path | str, mesh: str | None = None, skip_s: float |
     """
     series = read_mesh_series(bag_path, skip_s=skip_s)
     if mesh is None:
-        if len(series.meshes) != 1:
-            names = ", ".join(m.name for m in series.meshes) or "none"
-            raise AnalysisError(f"{series.bag_path}: name the mesh for the ODTE (meshes: {names})")
-        return odte_summary(series.meshes[0].displacement_m)
-    return odte_summary(series.mesh(mesh).displacement_m)
+        gears = [m.name for m in series.meshes if not is_support_row(m.name)]
+        if len(gears) != 1:
+            raise AnalysisError(f"{series.bag_path}: name the mesh for the ODTE (meshes: {', '.join(gears) or 'none'})")
+        mesh = gears[0]
+    return odte_summary(transmission_error_m(series, mesh))

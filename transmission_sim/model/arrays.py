@@ -36,7 +36,7 @@ class ModelArrays(NamedTuple):
     mesh_body: np.ndarray        # (n_mesh, 3): body_a, body_b, third body (-1 none)
     mesh_par: np.ndarray         # (n_mesh, MESH_WIDTH)  elements/gear_mesh.py
     mesh_exact: np.ndarray       # (n_mesh,) 1 = exact contact
-    mesh_harm: np.ndarray        # (n_harm, 3) HARM_* columns
+    mesh_harm: np.ndarray        # (n_harm, 4) HARM_* columns
     mesh_harm_start: np.ndarray  # (n_mesh + 1,) mesh j owns harmonics [start[j], start[j + 1])
     drag_body: np.ndarray        # (n_drag,)
     drag_par: np.ndarray         # (n_drag,) c (N m s/rad)

@@ -108,7 +108,7 @@ class CompiledModel:
     mesh_exact: np.ndarray = _rows(np.int64, 0, "mesh")
     mesh_oil: np.ndarray = _rows(np.float64, OIL_WIDTH, "mesh")
     mesh_angles_rad: np.ndarray = _rows(np.float64, 2, "mesh")
-    mesh_harm: np.ndarray = _rows(np.float64, 3)
+    mesh_harm: np.ndarray = _rows(np.float64, 4)  # HARM_WIDTH
     mesh_harm_start: np.ndarray = _rows(np.int64)
     drag_body: np.ndarray = _rows(np.int64, 0, "drag")
     drag_par: np.ndarray = _rows(np.float64, 0, "drag")

@@ -22,7 +22,9 @@ The balance is solved exactly on the spanning tree of deflection couplings (shaf
 dampers, meshes) rooted at the engine body: leaves first, each coupling carries what its subtree
 needs, and its deflection comes from inverting its own torque law (shaft: linear; clutch damper:
 ``T_c(d, ddelta = 0)``, eq. 10-12 of 004; mesh: ``k_m * f(delta) = F``, eq. 13 / 14, mean stiffness).
-A mesh carrying zero force sits at the centre of its backlash (delta = 0). Closed loops of
+A mesh carrying zero force sits at the centre of its backlash (delta = 0); a mesh on a compliant
+support (mesh_support.py) deflects by its own law plus ``F / k_s`` between its gears, and the
+support body starts at ``x = F / k_s`` (at rest). Closed loops of
 deflection couplings are not supported (ModelError; use ``static_equilibrium: false``).
 """
 
@@ -85,14 +87,15 @@ def initial_state(
         speed = constrained_speeds(cm.model, engine_body, speed_rad_s, pinned_rad_s)
         return InitialState(np.zeros(n), speed, 0.0)
     groups = cm.rigid_group
-    if np.any(groups != groups[e]):
-        lone = [cm.body_names[i] for i in range(n) if groups[i] != groups[e]]
+    moving = np.array([not b.translational for b in cm.model.bodies])  # mesh supports start at rest
+    if np.any((groups != groups[e]) & moving):
+        lone = [cm.body_names[i] for i in range(n) if groups[i] != groups[e] and moving[i]]
         raise ModelError(
             cm.model.source_path,
             "couplings",
             f"bodies {', '.join(lone)} are not tied to the engine body {engine_body!r} by shafts, clutch dampers or meshes",
         )
-    ratio = cm.rigid_ratio / cm.rigid_ratio[e]
+    ratio = np.where(moving, cm.rigid_ratio / cm.rigid_ratio[e], 0.0)
     speed = speed_rad_s * ratio
     if not static_equilibrium:
         return InitialState(np.zeros(n), speed, 0.0)
@@ -137,6 +140,7 @@ def initial_state(
     # leaves first: net torque on each body from its children + its own load -> parent coupling
     net = load.copy()
     defl: dict[int, float] = {}
+    carried: dict[str, float] = {}  # coupling name -> generalized force it carries (N for a mesh)
     for i in reversed(order[1:]):
         p, (jc, c, (body_a, ca, body_b, cb)) = parent[i]  # type: ignore[misc]
         need = -net[i]  # torque the parent coupling must apply to body i; tau_a = -c_a F, tau_b = -c_b F
@@ -147,6 +151,7 @@ def initial_state(
             force = -need / ca
             on_parent = -cb * force
         defl[i] = c.static_deflection(cm, int(cm.coupling_local[jc]), force, f"couplings[{jc}]")  # type: ignore[attr-defined]
+        carried[c.name] = force  # type: ignore[attr-defined]
         net[p] += on_parent
     residual = net[e]
     if abs(residual) > 1e-6 * max(1.0, float(np.abs(ext).max())):  # pragma: no cover - virtual work guarantees 0
@@ -159,4 +164,8 @@ def initial_state(
             angle[i] = (defl[i] - ca * angle[p]) / cb
         else:
             angle[i] = (defl[i] - cb * angle[p]) / ca
+    for c in cm.model.couplings:  # a mesh support carries its mesh's force: x = F / k_s (mesh_support.py)
+        support_of = getattr(c, "support_position_m", None)
+        if support_of is not None:
+            angle[idx[c.body]] = support_of(carried.get(c.mesh, 0.0))  # type: ignore[attr-defined]
     return InitialState(angle, speed, alpha)

@@ -119,6 +119,7 @@ from .elements.gear_mesh import (
     MESH_XB,
     backlash_region,
     clearance_law,
+    mesh_error,
     mesh_stiffness,
 )
 from .elements.load_torque import LOAD_C, LOAD_TORQUE, load_law
@@ -213,10 +214,26 @@ def _mesh_delta(y, n, mesh_body, mesh_par, j, full):
 
 
 @njit(cache=True, inline="always")
-def _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil, mesh_mode, j, full):
-    """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), backlash and
-    damping (``gear_mesh.clearance_law``), with ``full`` the oil film (002 eq. 7-9)."""
+def _mesh_gap(y, n, mesh_body, mesh_par, mesh_harm, mesh_harm_start, j, full):
+    """(delta - e, its rate) of mesh j at state ``y``: the deflection the backlash law sees, with the
+    no-load transmission error e(phi) of a profile taken off (gear_mesh.mesh_error; e = 0 without)."""
     d, dd = _mesh_delta(y, n, mesh_body, mesh_par, j, full)
+    i0 = mesh_harm_start[j]
+    i1 = mesh_harm_start[j + 1]
+    if i1 > i0:
+        a = mesh_body[j, BODY_A]
+        e, de = mesh_error(y[a], y[n + a], mesh_harm, i0, i1)  # mesh_profile.py: F = k (delta - e)
+        d -= e
+        dd -= de
+    return d, dd
+
+
+@njit(cache=True, inline="always")
+def _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_start, mesh_oil, mesh_mode, j, full):
+    """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), transmission
+    error (mesh_profile.py), backlash and damping (``gear_mesh.clearance_law``), with ``full`` the
+    oil film (002 eq. 7-9)."""
+    d, dd = _mesh_gap(y, n, mesh_body, mesh_par, mesh_harm, mesh_harm_start, j, full)
     i0 = mesh_harm_start[j]
     i1 = mesh_harm_start[j + 1]
     k = mesh_par[j, MESH_K]
@@ -485,7 +502,7 @@ def init_modes(y, md, fs, m):
     locked; a slipping one takes the sign of its slip)."""
     n = m.inv_inertia.shape[0]
     for j in range(m.mesh_body.shape[0]):
-        d = _mesh_lin(y, 0, m.mesh_body, m.mesh_par, j, True)
+        d, _ = _mesh_gap(y, n, m.mesh_body, m.mesh_par, m.mesh_harm, m.mesh_harm_start, j, True)
         md.mesh_mode[j] = backlash_region(d, m.mesh_par[j, MESH_XB])
     for j in range(m.clutch_body.shape[0]):
         a = m.clutch_body[j, BODY_A]
@@ -741,13 +758,12 @@ def _find_event(y, f0, ft0, y1, f1, ft1, rem, md, fs, m, ev):
         if not mesh_exact[j]:
             continue
         xb = mesh_par[j, MESH_XB]
-        d1 = _mesh_lin(y1, 0, mesh_body, mesh_par, j, True)
+        d1, v1 = _mesh_gap(y1, n, mesh_body, mesh_par, m.mesh_harm, m.mesh_harm_start, j, True)
         r = backlash_region(d1, xb)
         mode = mesh_mode[j]
         if r == mode:
             continue
-        v1 = _mesh_lin(y1, n, mesh_body, mesh_par, j, True)
-        g0, v0 = _mesh_delta(y, n, mesh_body, mesh_par, j, True)
+        g0, v0 = _mesh_gap(y, n, mesh_body, mesh_par, m.mesh_harm, m.mesh_harm_start, j, True)
         s = _contact_root(g0, v0 * rem, d1, v1 * rem, xb, mode, r)
         if s < best:
             best = s

@@ -9,6 +9,9 @@ with a ``name`` key (bodies, couplings), by name::
 
 String values (as given on a command line) are parsed as YAML scalars (``"1e-3"`` -> 0.001).
 Setting a mapping key that does not exist yet is allowed (the schema rejects misspelt keys later).
+A last segment ending in ``+`` appends to a list instead of setting it: ``model.bodies+`` with a
+list value adds those bodies (a scenario that adds elements to its base's model, e.g. the mesh
+supports of ``at8_d2_to_d3_dte.yaml``).
 """
 
 from __future__ import annotations
@@ -128,7 +131,13 @@ def apply_overrides(raw: Any, overrides: Mapping[str, Any], *, file: object, pre
         for seg in parts[:-1]:
             node = _child(node, seg, file, key, create=True)
         last = parts[-1]
-        if isinstance(node, Mapping):
+        if isinstance(last, str) and last.endswith("+"):
+            target = node.get(last[:-1]) if isinstance(node, Mapping) else None
+            if not isinstance(target, list) or not isinstance(value, list):
+                raise ModelError(file, key, f"appending with '+' needs a list at {last[:-1]!r} and a list value, "
+                                            f"got {type(target).__name__} and {type(value).__name__}")
+            target.extend(copy.deepcopy(value))
+        elif isinstance(node, Mapping):
             node[last] = copy.deepcopy(value)  # type: ignore[index]
         elif isinstance(node, list):
             node[_list_index(node, last, file, key)] = copy.deepcopy(value)

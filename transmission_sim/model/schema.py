@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .elements import ELEMENT_TYPES, GROUND, Body, Coupling, GearMesh
+from .elements.mesh_support import support_problems
 from .errors import ModelError
 from .fields import Asked, Fields
 from .geometry import Geometry, load_geometry, load_geometry_file
@@ -105,6 +106,8 @@ def model_from_dict(raw: object, file: str = "<dict>", log: list[Asked] | None =
         if el.name in body_names:
             raise ModelError(file, f"couplings[{i}].name", f"coupling name {el.name!r} is also a body name")
         couplings.append(el)
+    for i, key, what in support_problems(couplings):
+        raise ModelError(file, f"couplings[{i}].{key}", what)
     geometry = _geometry(f, file, couplings, body_names)
     f.done()
     return ModelDescription(

@@ -36,7 +36,7 @@ from .arrays import AT_Y, RK_K1, ElementStates, Modes, Scratch, StepInputs
 from .codes import FRICTION_LOCKED, KIND_BACKLASH, KIND_CLUTCH, KIND_SYNC, N_EVENT_COUNTS, U_TORQUE_REQUEST
 from .compile import CompiledModel
 from .elements.clutch_damper import CD_H2, CD_K1, CD_K2, CD_SIGMA_V
-from .elements.gear_mesh import HARM_AMPLITUDE, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
+from .elements.gear_mesh import HARM_AMPLITUDE, HARM_KIND, HARM_STIFFNESS, MESH_C, MESH_K, MESH_RA, MESH_RB, MESH_RC
 from .elements.synchronizer import SY_BACKLASH_ROW
 from .elements.torsional_backlash import BL_C, BL_K
 from .jit_cache import entry_point
@@ -356,7 +356,8 @@ class Simulator:
         for j, (a, b, c3) in enumerate(cm.mesh_body):
             p = cm.mesh_par[j]
             ra, rb, rc = p[MESH_RA], p[MESH_RB], p[MESH_RC]
-            kmax = p[MESH_K] + float(np.abs(cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1], HARM_AMPLITUDE]).sum())
+            harm = cm.mesh_harm[cm.mesh_harm_start[j] : cm.mesh_harm_start[j + 1]]
+            kmax = p[MESH_K] + float(np.abs(harm[harm[:, HARM_KIND] == HARM_STIFFNESS, HARM_AMPLITUDE]).sum())
             w = ra * ra * inv[a] + rb * rb * inv[b] + (rc * rc * inv[c3] if c3 >= 0 else 0.0)
             rates += [(np.sqrt(kmax * w), cm.mesh_names[j]), (p[MESH_C] * w, cm.mesh_names[j])]
         for j, (a, b) in enumerate(cm.bl_body):

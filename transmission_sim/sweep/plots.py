@@ -56,6 +56,11 @@ def plotted_metrics(rows: Sequence[dict[str, Any]]) -> list[tuple[str, str, str]
         if k.endswith(".rattle_index_w"):
             mesh = k[: -len(".rattle_index_w")]
             out.append((k, f"rattle index RI, {mesh}", "W"))
+    for k in keys:  # metrics: indices. The gear meshes' DTE: planetary and support rows (names with a dot) left out
+        for suffix, what in ((".dte_mean_m", "mean"), (".dte_ptp_m", "peak-to-peak")):
+            mesh = k[: -len(suffix)]
+            if k.endswith(suffix) and "." not in mesh:
+                out.append((k, f"dynamic transmission error, {what}, {mesh}", "m"))
     out.append(("total_power_loss_w", *METRIC_LABELS["total_power_loss_w"]))
     return [m for m in out if m[0] in keys]
 

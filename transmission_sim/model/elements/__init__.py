@@ -18,6 +18,7 @@ from .firing_torque import FiringTorque
 from .friction_clutch import FrictionClutch
 from .friction_damper import FrictionDamper
 from .gear_mesh import GearMesh, StiffnessHarmonic
+from .mesh_support import MeshSupport
 from .idle_gear_drag import IdleGearDrag
 from .load_torque import LoadTorque
 from .planetary_set import PlanetarySet
@@ -44,6 +45,7 @@ __all__ = [
     "FiringTorque",
     "FrictionClutch",
     "GearMesh",
+    "MeshSupport",
     "LoadTorque",
     "NlElement",
     "PlanetarySet",
@@ -66,6 +68,7 @@ Coupling = Union[
     Shaft,
     ClutchDamper,
     GearMesh,
+    MeshSupport,
     Drag,
     RelativeDrag,
     LoadTorque,
@@ -77,7 +80,7 @@ Coupling = Union[
     NlElement,
 ]
 
-COUPLING_TYPES: tuple[type[Element], ...] = (ClutchDamper, Shaft, GearMesh, Drag, RelativeDrag, LoadTorque, ViscousLoad,
+COUPLING_TYPES: tuple[type[Element], ...] = (ClutchDamper, Shaft, GearMesh, MeshSupport, Drag, RelativeDrag, LoadTorque, ViscousLoad,
                                              FrictionClutch, Synchronizer, TorsionalBacklash, PlanetarySet, *NL_TYPES)  # fmt: skip
 
 ELEMENT_TYPES: dict[str, type[Element]] = {cls.TYPE: cls for cls in COUPLING_TYPES}

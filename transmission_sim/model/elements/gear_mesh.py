@@ -18,6 +18,15 @@ Along the line of action (body_a = driver with base radius r_a, body_b = driven,
 
       k(phi) = k_m + sum_r A_r * cos(order_r * phi - phase_r)
 
+- mesh profile (optional ``profile:`` block, ``mesh_profile.py``; spur meshes): k(phi) from the
+  contact ratio (single / double pair contact) instead of ``stiffness_harmonics``, and tip relief
+  as a no-load transmission error e(phi) (m): the law above takes ``delta - e(phi)`` (and its rate)
+  in place of delta, ``F = k(phi) * f(delta - e, x_b) + ...`` (the 001 profile-modification study).
+- support (optional ``support_body``): a translational body (``mass_kg``, coordinate x in m along
+  the line of action) that carries the driven gear's centre; the mesh then deflects by
+  ``delta = r_a*theta_a - r_b*theta_b - x`` and pushes the support with ``+F``; ``mesh_support.py``
+  ties it to the housing. The transmission error ``r_a*theta_a - r_b*theta_b`` is then the mesh's
+  deflection plus x (support stiffness in series, the 001 support-stiffness study).
 - mesh damping (003 eq. 5): ``c = 2*zeta*sqrt(k_m * m_e)``, ``m_e = I_a*I_b / (I_a*r_b**2 + I_b*r_a**2)``
   (kg), unless ``damping_ns_m`` gives c directly.
 
@@ -46,13 +55,18 @@ from numba import njit
 from ..codes import KIND_MESH
 from ..errors import ModelError
 from ..fields import Fields
+from .mesh_profile import MeshProfile
 from .oil_film import pack_oil
 from .base import Element, LinearTerm, Tie, _tie, body_ref, invert_monotone, packed, xi
 
 __all__ = [
     "HARM_AMPLITUDE",
+    "HARM_ERROR",
+    "HARM_KIND",
     "HARM_ORDER",
     "HARM_PHASE",
+    "HARM_STIFFNESS",
+    "HARM_WIDTH",
     "MESH_WIDTH",
     "damping_weight",
     "clearance_law",
@@ -62,6 +76,7 @@ __all__ = [
     "backlash_exact",
     "backlash_region",
     "backlash_smoothed",
+    "mesh_error",
     "mesh_stiffness",
 ]
 
@@ -78,8 +93,12 @@ MESH_WIDTH = 8
 MESH_BODY_C = 2        # mesh_body column of the third body (-1 for none)
 # rows of CompiledModel.mesh_harm (mesh j owns mesh_harm_start[j]:mesh_harm_start[j + 1])
 HARM_ORDER = 0         # order * teeth_a (per rad of the driver)
-HARM_AMPLITUDE = 1     # stiffness amplitude (N/m)
+HARM_AMPLITUDE = 1     # stiffness amplitude (N/m), or transmission-error amplitude (m)
 HARM_PHASE = 2         # phase (rad)
+HARM_KIND = 3          # HARM_STIFFNESS or HARM_ERROR
+HARM_WIDTH = 4
+HARM_STIFFNESS = 0.0   # a term of k(phi) (003 eq. 4)
+HARM_ERROR = 1.0       # a term of the no-load transmission error e(phi) (mesh_profile.py)
 
 
 def pack_mesh(r_a_m: float, r_b_m: float, stiffness_n_m: float, damping_ns_m: float, half_backlash_m: float,
@@ -93,11 +112,15 @@ def pack_mesh(r_a_m: float, r_b_m: float, stiffness_n_m: float, damping_ns_m: fl
 
 def add_mesh_row(rows: Any, name: str, bodies: tuple[int, int, int], row: tuple[float, ...], exact: bool,
                  harmonics: Sequence[Any], teeth_a: int | None, angles: tuple[float, float],
-                 oil: tuple[float, ...]) -> int:
-    """Append one mesh (gear mesh or planetary mesh) to the compiled rows; returns its mesh row."""
+                 oil: tuple[float, ...], errors: Sequence[tuple[float, float, float]] = ()) -> int:
+    """Append one mesh (gear mesh or planetary mesh) to the compiled rows; returns its mesh row.
+    ``harmonics``: stiffness terms (``StiffnessHarmonic``); ``errors``: transmission-error terms
+    ``(order, amplitude m, phase rad)`` over the mesh phase."""
     j = rows.add(mesh_body=bodies, mesh_par=row, mesh_exact=1 if exact else 0, mesh_oil=oil, mesh_angles_rad=angles,
                  mesh_names=name)  # fmt: skip
-    rows.extend(mesh_harm=[(h.order * float(teeth_a or 0), h.amplitude_n_m, h.phase_rad) for h in harmonics])
+    z = float(teeth_a or 0)
+    rows.extend(mesh_harm=[(h.order * z, h.amplitude_n_m, h.phase_rad, HARM_STIFFNESS) for h in harmonics]
+                + [(order * z, amp, phase, HARM_ERROR) for order, amp, phase in errors])
     rows.add(mesh_harm_start=rows.count("mesh_harm"))
     return j
 
@@ -135,6 +158,8 @@ class GearMesh(Element):
     helix_angle_rad: float = 0.0
     oil_film: Any = None  # elements.oil_film.OilFilm or None
     damping: Literal["contact", "always"] = "contact"
+    profile: MeshProfile | None = None
+    support_body: str | None = None
 
     def force_components(self, force_n: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(tangential, radial, axial) force (N) from the mesh force F (000 eq. 1).
@@ -191,7 +216,15 @@ class GearMesh(Element):
             pressure_angle_rad=f.number("pressure_angle_rad", 0.3490658503988659, gt=0.0, le=0.8),
             helix_angle_rad=f.number("helix_angle_rad", 0.0, ge=-0.8, le=0.8),
             oil_film=_oil_film(f),
+            profile=MeshProfile.from_fields(f.sub("profile")) if f.has("profile") else None,
+            support_body=body_ref(f, "support_body", bodies) if f.has("support_body") else None,
         )
+        if el.support_body in (el.body_a, el.body_b):
+            raise f.error("support_body", f"the support is a body of its own, not {el.support_body!r}")
+        if el.profile is not None and harmonics:
+            raise f.error("profile", "give either stiffness_harmonics or a profile (contact ratio), not both")
+        if el.profile is not None and teeth_a is None:
+            raise f.error("teeth_a", "required key is missing (needed for the profile: the mesh phase)")
         if el.body_a == el.body_b:
             raise f.error("body_b", f"a mesh needs two different bodies, got {el.body_b!r} twice")
         if harmonics and teeth_a is None:
@@ -215,8 +248,17 @@ class GearMesh(Element):
         return el
 
     def linear_terms(self) -> list[LinearTerm]:
-        """Mean stiffness k_m on delta = r_a theta_a - r_b theta_b, in contact (004 eq. 3-7)."""
-        return [LinearTerm(((self.body_a, self.base_radius_a_m), (self.body_b, -self.base_radius_b_m)), self.stiffness_n_m)]
+        """Mean stiffness k_m on delta = r_a theta_a - r_b theta_b (- x of the support), in contact (004 eq. 3-7)."""
+        support = ((self.support_body, -1.0),) if self.support_body else ()
+        return [LinearTerm(((self.body_a, self.base_radius_a_m), (self.body_b, -self.base_radius_b_m), *support),
+                           self.stiffness_n_m)]
+
+    def terms(self) -> tuple[tuple[Any, ...], list[tuple[float, float, float]]]:
+        """(stiffness harmonics, transmission-error terms) the kernel gets: from the profile if given."""
+        if self.profile is None:
+            return self.stiffness_harmonics, []
+        k = tuple(StiffnessHarmonic(o, a, ph) for o, a, ph in self.profile.stiffness_terms(self.stiffness_n_m))
+        return k, self.profile.error_terms()
 
 
     def compile_into(self, rows: Any) -> tuple[int, int]:
@@ -225,9 +267,13 @@ class GearMesh(Element):
         row = pack_mesh(self.base_radius_a_m, self.base_radius_b_m, self.stiffness_n_m,
                         self.damping_coefficient_ns_m(rows.inertia(a), rows.inertia(b)), self.half_backlash_m, sigma,
                         damping_always=self.damping == "always")  # fmt: skip
-        return KIND_MESH, add_mesh_row(rows, self.name, (a, b, -1), row, (rows.contact or self.contact) == "exact",
-                                       self.stiffness_harmonics, self.teeth_a,
-                                       (self.pressure_angle_rad, self.helix_angle_rad), pack_oil(self.oil_film))  # fmt: skip
+        support = rows.body(self.support_body) if self.support_body else -1
+        if support >= 0:  # delta = r_a theta_a - r_b theta_b - x (third-body coefficient -1)
+            row = row[:MESH_RC] + (-1.0,) + row[MESH_RC + 1:]
+        harmonics, errors = self.terms()
+        return KIND_MESH, add_mesh_row(rows, self.name, (a, b, support), row, (rows.contact or self.contact) == "exact",
+                                       harmonics, self.teeth_a, (self.pressure_angle_rad, self.helix_angle_rad),
+                                       pack_oil(self.oil_film), errors)  # fmt: skip
 
     def ratio_edge(self) -> tuple[str, str, float]:
         return self.body_a, self.body_b, self.base_radius_a_m / self.base_radius_b_m
@@ -240,7 +286,8 @@ class GearMesh(Element):
 
     def static_deflection(self, cm: Any, row: int, force: float, key: str) -> float:
         """Mesh deflection delta (m) at which the law carries mesh force ``force`` (N) at rest, mean
-        stiffness (004 eq. 13 / 14); zero force sits at the centre of the backlash."""
+        stiffness (004 eq. 13 / 14); zero force sits at the centre of the backlash. On a compliant
+        support, the deflection between the gears: delta + F / k_s (mesh_support.py)."""
         p = [float(x) for x in cm.mesh_par[row]]
         km, xb = p[MESH_K], p[MESH_XB]
         if force == 0.0:
@@ -253,7 +300,13 @@ class GearMesh(Element):
             return clearance_law(d, 0.0, km, p[MESH_C], xb, p[MESH_SIGMA], p[MESH_DAMP_ALWAYS], exact,
                                  backlash_region(d, xb))[0]  # 004 eq. 13 / 14, mean stiffness # fmt: skip
 
-        return invert_monotone(mesh_force, force, max(xb, 1e-6) * 2)
+        delta = invert_monotone(mesh_force, force, max(xb, 1e-6) * 2)
+        if self.support_body is None:
+            return delta
+        # r_a theta_a - r_b theta_b = delta + x, with the support's x = F / k_s (mesh_support.py)
+        support = next(c for c in cm.model.couplings if getattr(c, "mesh", None) == self.name
+                       and getattr(c, "body", None) == self.support_body)
+        return delta + support.support_position_m(force)
 
     def effective_mass_kg(self, inertia_a_kg_m2: float, inertia_b_kg_m2: float) -> float:
         """m_e = I_a*I_b / (I_a*r_b^2 + I_b*r_a^2) (kg), 003 eq. 5."""
@@ -271,7 +324,7 @@ class GearMesh(Element):
         """k(phi) (N/m) at driver angle ``theta_a_rad`` (003 eq. 4), plain Python."""
         phi = (self.teeth_a or 0) * theta_a_rad
         return self.stiffness_n_m + sum(
-            h.amplitude_n_m * math.cos(h.order * phi - h.phase_rad) for h in self.stiffness_harmonics
+            h.amplitude_n_m * math.cos(h.order * phi - h.phase_rad) for h in self.terms()[0]
         )  # 003 eq. 4
 
 
@@ -315,11 +368,27 @@ def backlash_smoothed(d: float, xb: float, sigma: float) -> tuple[float, float]:
 
 @njit(cache=True, _nrt=False)
 def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: int) -> float:
-    """k (N/m) at driver angle ``theta_a``; harm rows = (order*teeth_a, amplitude, phase), 003 eq. 4."""
+    """k (N/m) at driver angle ``theta_a``; harm rows = (order*teeth_a, amplitude, phase, kind), 003 eq. 4."""
     k = k_m
     for j in range(i0, i1):
-        k += harm[j, HARM_AMPLITUDE] * math.cos(harm[j, HARM_ORDER] * theta_a - harm[j, HARM_PHASE])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
+        if harm[j, HARM_KIND] == HARM_STIFFNESS:
+            k += harm[j, HARM_AMPLITUDE] * math.cos(harm[j, HARM_ORDER] * theta_a - harm[j, HARM_PHASE])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
     return k
+
+
+@njit(cache=True, _nrt=False)
+def mesh_error(theta_a: float, omega_a: float, harm: np.ndarray, i0: int, i1: int) -> tuple[float, float]:
+    """(e (m), de/dt (m/s)): the no-load transmission error at driver angle ``theta_a`` and its rate
+    at driver speed ``omega_a`` (mesh_profile.py; order-0 row = the mean)."""
+    e = 0.0
+    de = 0.0
+    for j in range(i0, i1):
+        if harm[j, HARM_KIND] == HARM_ERROR:
+            w = harm[j, HARM_ORDER]
+            arg = w * theta_a - harm[j, HARM_PHASE]
+            e += harm[j, HARM_AMPLITUDE] * math.cos(arg)  # mesh_profile.py: e(phi) series
+            de -= harm[j, HARM_AMPLITUDE] * w * omega_a * math.sin(arg)
+    return e, de
 
 
 @njit(cache=True, _nrt=False)
