@@ -89,6 +89,45 @@ def _dte_figure(runs: list[tuple[float, object, Path]], mesh: str, label: str, p
     plt.close(fig)
 
 
+ENGINE_ORDERS = (2.0, 4.0)  # firing order of the 4-cylinder four-stroke and its first harmonic
+MESH_HARMONICS = (1, 2, 3)
+
+
+def dte_sources_um(bag: Path, mesh: str, pinion: str, teeth: int,
+                   window_s: tuple[float, float]) -> tuple[float, float, float]:
+    """(engine part, gear part, mesh frequency Hz) of the DTE fluctuation of ``mesh`` in ``window_s``, as RMS (um):
+    the DTE's spectrum (mean removed, Hann window) summed over the bins within 5 % of the engine
+    orders ``ENGINE_ORDERS`` (engine speed) and of the mesh harmonics ``MESH_HARMONICS`` (mesh
+    frequency = ``teeth`` x pinion speed), both from the mean speeds in the window. 001 Figures 12-13
+    say which source dominates the DTE of each pair in D2 and D3."""
+    from transmission_sim.analysis.odte import transmission_error_m
+    from transmission_sim.analysis.series import read_mesh_series
+
+    series = read_mesh_series(bag, skip_s=0.0)
+    t = series.mesh(mesh).time_s
+    keep = (t >= window_s[0]) & (t < window_s[1])
+    x = transmission_error_m(series, mesh)[keep]
+    x = (x - x.mean()) * np.hanning(x.size)
+    dt = float(t[1] - t[0])
+    spec = np.abs(np.fft.rfft(x)) ** 2
+    f = np.fft.rfftfreq(x.size, dt)
+    steps = (series.step_time_s >= window_s[0]) & (series.step_time_s < window_s[1])
+    rev_hz = series.speed_rad_s[steps].mean(axis=0) / (2 * np.pi)
+    engine_hz = rev_hz[series.body_names.index("engine")]
+    mesh_hz = teeth * rev_hz[series.body_names.index(pinion)]
+
+    rms = float(np.std(x) / np.sqrt(np.mean(np.hanning(x.size) ** 2)))  # RMS of the fluctuation, window corrected
+
+    def band(centres: list[float]) -> float:  # RMS of the fluctuation's share within 5 % of the centres
+        sel = np.zeros(f.size, dtype=bool)
+        for c in centres:
+            sel |= np.abs(f - abs(c)) <= 0.05 * abs(c)
+        return float(np.sqrt(spec[sel].sum() / spec.sum())) * rms
+
+    gear = band([k * mesh_hz for k in MESH_HARMONICS]) if abs(mesh_hz) >= 5.0 else 0.0
+    return band([o * engine_hz for o in ENGINE_ORDERS]) * 1e6, gear * 1e6, float(abs(mesh_hz))
+
+
 def build(work: Path, quick: bool) -> SeedPage:
     (work / "runs").mkdir()
     comparisons: list[Comparison] = []
@@ -152,10 +191,29 @@ def build(work: Path, quick: bool) -> SeedPage:
                    "same" if abs(width_change) < 0.1 else "differs", "predicted"),
     ]
 
+    # --- 001 Figures 12-13: which source dominates each pair's DTE, in D2 and in D3 -----------------
+    dte_bag = work / "runs" / "at8_d2_to_d3_dte"
+    dte_duration = 0.7 if quick else 1.6
+    simulate(load_scenario(SCENARIOS / "at8_d2_to_d3_dte.yaml", overrides={"run.duration_s": dte_duration}), dte_bag,
+             overrides={"run.duration_s": dte_duration})
+    windows = {"D2": (0.3, 0.6)} if quick else {"D2": (0.3, 0.6), "D3": (1.35, 1.6)}
+    paper_says = {("G5_G8", "D2"): "engine", ("G6_G10", "D2"): "engine", ("G5_G8", "D3"): "engine",
+                  ("G6_G10", "D3"): "gear"}  # 001: in D2 both from the engine; in D3 G6/G10 from the gear itself
+    for (mesh, pinion, teeth) in (("G5_G8", "pinion_g5", 38), ("G6_G10", "pinion_g6", 30)):
+        for gear, window in windows.items():
+            engine_um, gear_um, mesh_hz = dte_sources_um(dte_bag, mesh, pinion, teeth, window)
+            dominant = "engine" if engine_um > gear_um else "gear"
+            expected = paper_says[(mesh, gear)]
+            held = f"; {pinion} is held in {gear} (mesh frequency {mesh_hz:.2g} Hz): no mesh excitation" if mesh_hz < 5.0 else ""
+            comparisons.append(Comparison(
+                "Figure 12" if mesh == "G5_G8" else "Figure 13", f"{mesh} DTE in {gear}: dominant source",
+                f"{expected} (001: " + ("engine speed fluctuation" if expected == "engine" else "the gear itself") + ")",
+                f"{dominant} (engine orders {engine_um:.3f} um rms, mesh harmonics {gear_um:.3f} um rms)",
+                "same" if dominant == expected else "differs", "predicted",
+                f"at8_d2_to_d3_dte, {window[0]:g}-{window[1]:g} s: DTE spectrum within 5 % of engine orders 2, 4 and of "
+                f"mesh harmonics 1-3 (paper.seed001.dte_sources_um){held}"))
+
     not_reproduced = (
-        NotReproduced("Figures 12-13 (DTE of G5/G8 and G6/G10 through the shift; which of engine and gear dominates)",
-                      "needs an order decomposition of the DTE in D2 and D3 (engine orders against mesh orders); the DTE "
-                      "time series are in the at8_d2_to_d3_dte bag, the decomposition is not built"),
         NotReproduced("Table 2 / Table 3 (profile modification and support stiffness values)",
                       "their bodies were lost in the text extraction (only captions remain): the values here are choices"),
         NotReproduced("Vehicle test: G5/G8 and P1 vibration -7.4 / -4.4 dB, noise -3 to 6 %",
@@ -165,6 +223,7 @@ def build(work: Path, quick: bool) -> SeedPage:
     )
     commands = (
         "tools/ros_env.sh transmission-sim simulate config/scenarios/at8_d2_to_d3.yaml --out /tmp/at8",
+        "tools/ros_env.sh transmission-sim simulate config/scenarios/at8_d2_to_d3_dte.yaml --out /tmp/at8_dte",
         "tools/ros_env.sh transmission-sim sweep --study config/studies/seed001_support_stiffness.yaml --out /tmp/seed001_support",
         "tools/ros_env.sh transmission-sim sweep --study config/studies/seed001_tip_relief.yaml --out /tmp/seed001_relief",
     )
