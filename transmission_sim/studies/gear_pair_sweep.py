@@ -44,6 +44,7 @@ import numpy as np
 
 from transmission_sim.analysis.odte import odte_peak_to_peak, odte_rms
 from transmission_sim.model import build_simulator, compile_scenario, load_scenario
+from transmission_sim.model.codes import EVENT_BACKLASH_CONTACT
 from transmission_sim.model.elements import GearMesh
 from transmission_sim.model.initial import initial_state
 from transmission_sim.model.signals import InitialState
@@ -144,6 +145,8 @@ class SweepPoint:
         gap_fraction: share of samples with |DTE| <= b (teeth apart: contact loss).
         coast_fraction: share of samples with DTE < -b (back-side contact: double-sided impacts).
         events: contact switches located by the kernel at this frequency (all exact elements).
+        clearance_events: of these, the switches of torsional backlash elements (the engaging
+            clearance of CI / CO opening or closing); 0 while it stays closed, always 0 for NC.
     """
 
     config: str
@@ -158,6 +161,7 @@ class SweepPoint:
     gap_fraction: float
     coast_fraction: float
     events: int
+    clearance_events: int = 0
 
 
 @dataclass(frozen=True)
@@ -311,6 +315,7 @@ def sweep_direction(
             sim.reset(InitialState(y[:n], speed + ratio * (w - w_mean)), step=sim.step_index)
         disp = []
         events = 0
+        clearance0 = int(sim.event_counts[EVENT_BACKLASH_CONTACT])
         theta0 = math.nan
         for k in range(n_chunks):
             if k == n_skip:
@@ -337,6 +342,7 @@ def sweep_direction(
                 gap_fraction=float(np.count_nonzero(absd <= xb)) / d.size,
                 coast_fraction=float(np.count_nonzero(d < -xb)) / d.size,
                 events=int(events),
+                clearance_events=int(sim.event_counts[EVENT_BACKLASH_CONTACT]) - clearance0,
             )
         )
     return DirectionResult(
