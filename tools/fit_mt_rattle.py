@@ -48,17 +48,10 @@ MESH_NAMES = ("headset", "gear_3rd", "gear_unloaded")
 # ---------------------------------------------------------------------------------------------
 # Paper data (seed 004)
 # ---------------------------------------------------------------------------------------------
-#: Table 3: non-zero natural frequencies (Hz), 3rd gear engaged, overdrive unloaded.
-TABLE3_FREQ_HZ = np.array([15.0, 959.0, 3184.0, 5228.0, 7564.0])
-#: Table 3: mode shapes referred to the input side (rows: F, H, IN, CT, EO, UO; columns: modes 1-5).
-TABLE3_SHAPES = np.array([
-    [-0.007, 0.000, 0.000, 0.000, 0.000],
-    [0.999, 1.000, -0.010, -0.001, 0.000],
-    [1.000, -0.850, 1.000, 0.206, 0.002],
-    [1.000, -0.973, -0.142, -0.165, 0.023],
-    [1.000, -0.987, -0.512, 1.458, 0.004],
-    [1.000, -0.975, -0.158, -0.197, 1.124],
-])
+from transmission_sim.paper.seed004 import TABLE3_SHAPES  # noqa: E402 - 004 Table 3 as printed, one owner
+from transmission_sim.paper.seed004 import TABLE3_HZ
+
+TABLE3_FREQ_HZ = np.array(TABLE3_HZ)  #: Table 3: non-zero natural frequencies (Hz), 3rd engaged, OD unloaded.
 #: Table 4: unloaded gear inertias (kg m^2) and half backlash x_b (m).
 I_UO_OVERDRIVE = 2.0e-4
 I_UO_FIRST = 4.0e-4

@@ -79,3 +79,37 @@ def test_seed_001_page_quick(tmp_path):
     assert abs(speed - 1520.0) < 15.0  # the D2 speed at the shift start (calibrated, docs/seed_001_fit.md)
     assert {"dte_support.png", "dte_tip_relief.png", "summary.html"} <= {p.name for p in (tmp_path / "p").iterdir()}
     assert data["not_reproduced"], "the page must say what it leaves out"
+
+
+def _quick_page(seed: str, out: Path) -> dict:
+    res = subprocess.run([sys.executable, "-m", "transmission_sim.cli", "paper", seed, "--out", str(out), "--quick"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=1200)
+    assert res.returncode == 0, res.stderr
+    data = json.loads((out / "comparisons.json").read_text())
+    assert data["comparisons"] and data["not_reproduced"] and (out / "summary.html").is_file()
+    assert {c["basis"] for c in data["comparisons"]} <= {"predicted", "calibrated", "chosen"}
+    return {(c["item"], c["quantity"]): c for c in data["comparisons"]}
+
+
+@pytest.mark.slow
+def test_seed_003_page_quick_carries_the_hand_mesh_frequency(tmp_path):
+    rows = _quick_page("003", tmp_path / "p")
+    r_b = 0.075 * 0.9396926207859084  # cos 20 deg; 003 Table 1: two 2.8 kg discs of 75 mm pitch radius
+    inertia = 2 * 0.5 * 2.8 * 0.075**2  # driver + gear 1 (i_L = 1: load = driver)
+    f_n = (420e6 * (2 * r_b**2 / inertia)) ** 0.5 / (2 * 3.141592653589793)  # sqrt(k_0 / m_e) / 2 pi
+    model = float(rows[("Table 1 (derived)", "linear mesh frequency f_n, NC, i_L = 1 (Hz)")]["model"])
+    assert abs(model - f_n) < 0.5
+
+
+@pytest.mark.slow
+def test_seed_004_page_quick_carries_table3(tmp_path):
+    rows = _quick_page("004", tmp_path / "p")
+    for mode, hz in ((2, 959.0), (5, 7564.0)):  # 004 Table 3 as printed (calibrated: tools/fit_mt_rattle.py)
+        model = float(rows[(f"Table 3, mode {mode}", "natural frequency (Hz), 3rd engaged, OD unloaded")]["model"])
+        assert abs(model / hz - 1.0) < 0.01
+
+
+@pytest.mark.slow
+def test_seed_000_page_quick(tmp_path):
+    rows = _quick_page("000", tmp_path / "p")
+    assert any(item.startswith("Figure 21") for item, _ in rows)

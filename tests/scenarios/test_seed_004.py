@@ -29,17 +29,10 @@ SHIPPED = [
 ]
 
 # --- paper data (seed 004) -------------------------------------------------------------------
-TABLE3_HZ = [15.0, 959.0, 3184.0, 5228.0, 7564.0]
-BODIES = ["flywheel", "hub", "input", "counter", "output", "unloaded"]
-# Table 3 mode shapes (rows = bodies above, columns = modes 1..5), referred to the input side
-TABLE3_SHAPES = np.array([
-    [-0.007, 0.000, 0.000, 0.000, 0.000],
-    [0.999, 1.000, -0.010, -0.001, 0.000],
-    [1.000, -0.850, 1.000, 0.206, 0.002],
-    [1.000, -0.973, -0.142, -0.165, 0.023],
-    [1.000, -0.987, -0.512, 1.458, 0.004],
-    [1.000, -0.975, -0.158, -0.197, 1.124],
-])
+from transmission_sim.paper.seed004 import TABLE3_BODIES  # 004 Table 3 as printed, one owner
+from transmission_sim.paper.seed004 import TABLE3_HZ, TABLE3_SHAPES
+
+BODIES = list(TABLE3_BODIES)
 TABLE5_MEAN_DEG = {100: 3.97, 150: 4.08, 200: 4.27, 220: 4.32}
 ENGINE_RPM = 950.0  # Table 2, severe rattle
 
