@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from transmission_sim.analysis.indices import classify_impacts, overall_rattle_index, rattle_index
+from transmission_sim.analysis.order_tracking import order_amplitude
 from transmission_sim.analysis.run_scenario import scenario_of_bag
 from transmission_sim.analysis.series import read_mesh_series
 from transmission_sim.bag import BagReader
@@ -48,16 +49,6 @@ def scenario_of(bag: str):
     with BagReader(bag) as r:
         meta = r.custom_data
     return scenario_of_bag(Path(bag), meta, "seed002_ramp_windows needs its engine orders")
-
-
-def order_amplitude(t, angle_ref, speed, order):
-    """Acceleration amplitude (rad/s^2) of ``speed`` at ``order`` x ``angle_ref`` (projection)."""
-    ph = order * angle_ref
-    x = speed - np.mean(speed)   # the mean must go: the phase is not uniform in time
-    c = 2.0 * np.mean(x * np.cos(ph))
-    s = 2.0 * np.mean(x * np.sin(ph))
-    omega = order * (angle_ref[-1] - angle_ref[0]) / (t[-1] - t[0])
-    return omega * math.hypot(c, s)
 
 
 def sweep_table(out_dir: str, pair: str, loaded: set[str], png: str | None) -> None:

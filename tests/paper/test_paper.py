@@ -113,3 +113,10 @@ def test_seed_004_page_quick_carries_table3(tmp_path):
 def test_seed_000_page_quick(tmp_path):
     rows = _quick_page("000", tmp_path / "p")
     assert any(item.startswith("Figure 21") for item, _ in rows)
+
+
+@pytest.mark.slow
+def test_seed_002_page_quick(tmp_path):
+    rows = _quick_page("002", tmp_path / "p")
+    table2 = next(c for (item, _), c in rows.items() if item.startswith("Table 2"))
+    assert table2["basis"] == "calibrated"  # the bench follows 002's ramp by construction (scenario header)

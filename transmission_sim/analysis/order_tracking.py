@@ -85,6 +85,7 @@ __all__ = [
     "SpeedBin",
     "bin_windows",
     "crank_angle",
+    "order_amplitude",
     "order_track",
     "order_track_from_bag",
 ]
@@ -101,6 +102,21 @@ _NEWTON_ITERATIONS: Final = 4
 _SEVERITY: Final[dict[ImpactCondition, int]] = {"none": 0, "single-sided": 1, "double-sided": 2}
 
 FloatArray = npt.NDArray[np.float64]
+
+
+def order_amplitude(time_s: npt.ArrayLike, angle_ref_rad: npt.ArrayLike, speed_rad_s: npt.ArrayLike,
+                    order: float) -> float:
+    """Acceleration amplitude (rad/s^2) of ``speed_rad_s`` at ``order`` x the reference angle: the
+    projection of the speed (mean removed) on cos / sin of ``order * angle_ref``, times the order's
+    mean angular frequency (seed 002's 50 Hz input-shaft amplitude, docs/seed_002_fit.md)."""
+    t = np.asarray(time_s, dtype=np.float64)
+    ph = order * np.asarray(angle_ref_rad, dtype=np.float64)
+    x = np.asarray(speed_rad_s, dtype=np.float64)
+    x = x - np.mean(x)  # the mean must go: the phase is not uniform in time
+    c = 2.0 * np.mean(x * np.cos(ph))
+    s = 2.0 * np.mean(x * np.sin(ph))
+    omega = (ph[-1] - ph[0]) / (t[-1] - t[0])
+    return float(omega * math.hypot(c, s))
 
 
 def crank_angle(
