@@ -249,6 +249,28 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_listen(args: argparse.Namespace) -> int:
+    from transmission_sim.sound import listen
+
+    window = None
+    if args.window:
+        start, sep, end = args.window.partition(":")
+        try:
+            window = (float(start), float(end))
+        except ValueError:
+            sep = ""
+        if not sep or not window[1] > window[0]:  # type: ignore[index]
+            raise ValueError(f"--window {args.window!r}: expected START:END in seconds, START < END")
+    res = listen(Path(args.bag), args.channel, Path(args.out), rate_hz=args.rate, full_scale_m_s2=args.full_scale,
+                 window_s=window)
+    c = res.calibration
+    print(f"wav              {res.wav} ({c.sample_rate_hz} Hz from {c.source_rate_hz:g} Hz, 32-bit float)\n"
+          f"full scale       1.0 = {c.full_scale_m_s2:g} m/s^2 ({res.calibration_file})\n"
+          f"channel          {c.channel}: peak {res.peak_m_s2:.4g} m/s^2, RMS {res.rms_m_s2:.4g} m/s^2, "
+          f"{c.start_s:g}-{c.end_s:g} s")
+    return 0
+
+
 def cmd_bag(args: argparse.Namespace) -> int:
     from transmission_sim.bag.recover import recover
 
@@ -351,6 +373,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr (shown only on a terminal)")
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
     p.set_defaults(func=cmd_report)
+    p = sub.add_parser("listen", help="one /housing/acceleration channel as a calibrated WAV (band-limited resampling)")
+    p.add_argument("bag", help="bag directory")
+    p.add_argument("--channel", required=True, help="a /housing/acceleration channel name")
+    p.add_argument("--out", required=True, metavar="FILE.wav", help="WAV file (must not exist); calibration in FILE.json")
+    p.add_argument("--rate", type=int, default=48000, choices=[44100, 48000], help="audio sample rate (Hz)")
+    p.add_argument("--full-scale", type=float, default=None, metavar="M_S2",
+                   help="acceleration at digital full scale (m/s^2); default the peak rounded up to 1/2/5 x 10^k")
+    p.add_argument("--window", default=None, metavar="START:END", help="sim-time window (s); default the whole run")
+    p.set_defaults(func=cmd_listen)
     p = sub.add_parser("paper", help="one seed paper's reproduced results beside the paper's values (Markdown, HTML)")
     p.add_argument("seed", choices=["000", "001", "002", "003", "004"], help="seed paper (../shared/seeds/README.md)")
     p.add_argument("--out", required=True, metavar="DIR", help="page directory (must not exist)")
