@@ -1,6 +1,6 @@
 """Build one seed's page: run its module, write summary.md / summary.html / comparisons.json.
 
-The page is written into a hidden ``.DIR.partial-<pid>`` directory and renamed to ``DIR`` at the
+The page is written into a hidden ``.DIR.partial-<pid>`` directory (``report.partial``) and renamed to ``DIR`` at the
 end, so an interrupted or failed build leaves nothing that looks like a finished page (as
 ``report``).
 """
@@ -11,14 +11,13 @@ import dataclasses
 import html
 import importlib
 import json
-import os
-import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Final
 
 from transmission_sim.paper.core import PaperError, SeedPage
+from transmission_sim.report.partial import partial_dir
 
 __all__ = ["SEEDS", "to_html", "to_markdown", "write_paper"]
 
@@ -56,23 +55,13 @@ def write_paper(seed: str, out: Path | str, quick: bool = False) -> tuple[Path, 
     if out.exists():
         raise PaperError(f"{out}: output already exists; choose a new --out")
     build = _builder(seed)
-    tmp = out.parent / f".{out.name}.partial-{os.getpid()}"
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    tmp.mkdir(parents=True)
     t0 = time.monotonic()
-    try:
+    with partial_dir(out, PaperError) as tmp:
         page = build(tmp, quick)
         elapsed = time.monotonic() - t0
         (tmp / "summary.md").write_text(to_markdown(page, elapsed, quick))
         (tmp / "summary.html").write_text(to_html(page, elapsed, quick))
         (tmp / "comparisons.json").write_text(json.dumps(_as_dict(page, elapsed, quick), indent=2) + "\n")
-        if out.exists():
-            raise PaperError(f"{out}: output appeared while the page was being built")
-        tmp.rename(out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out, page, elapsed
 
 

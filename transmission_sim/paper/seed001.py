@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 
 from transmission_sim.analysis import indices_from_bag
-from transmission_sim.bag import BagReader
 from transmission_sim.model import load_scenario
 from transmission_sim.paper.core import Comparison, NotReproduced, SeedPage, relative_difference
 from transmission_sim.sweep.plan import load_study
@@ -30,14 +29,15 @@ RPM = 30.0 / math.pi
 
 
 def _speeds_rpm(bag: Path, bodies: tuple[str, ...], times_s: tuple[float, ...]) -> dict[tuple[str, float], float]:
-    """Speed (rpm) of each body at the end of the step nearest each time."""
+    """Speed (rpm) of each body at the end of the step nearest each time (``analysis.read_mesh_series``)."""
+    from transmission_sim.analysis.series import read_mesh_series
+
+    series = read_mesh_series(bag, skip_s=0.0)
     out: dict[tuple[str, float], float] = {}
-    with BagReader(bag) as reader:
-        for _, _, msg in reader.messages(["/driveline/state"]):
-            for t in times_s:
-                if abs(msg.time_s - t) < 0.5e-3:
-                    for b in bodies:
-                        out[(b, t)] = float(msg.speed_rad_s[list(msg.body_names).index(b)]) * RPM
+    for t in times_s:
+        k = int(np.argmin(np.abs(series.step_time_s - t)))
+        for b in bodies:
+            out[(b, t)] = float(series.speed_rad_s[k, series.body_names.index(b)]) * RPM
     return out
 
 

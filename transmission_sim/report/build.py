@@ -14,7 +14,6 @@ directory ``.DIR.partial-<pid>``, then rename it to ``DIR``; an interrupted repo
 from __future__ import annotations
 
 import os
-import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +25,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from transmission_sim.report import figures as F  # noqa: E402
 from transmission_sim.report.data import RunData, read_run  # noqa: E402
 from transmission_sim.report.errors import ReportError  # noqa: E402
+from transmission_sim.report.partial import partial_dir  # noqa: E402
 from transmission_sim.report.summary import to_html, to_markdown  # noqa: E402
 
 __all__ = ["ReportResult", "figure_plan", "make_report"]
@@ -106,11 +106,7 @@ def make_report(bag_path: Path | str, out: Path | str, skip_s: float | None = No
         raise ReportError(f"{out}: output already exists; choose a new --out")
     run = read_run(bag_path, skip_s=skip_s)
     plan, notes = figure_plan(run)
-    tmp = out.parent / f".{out.name}.partial-{os.getpid()}"
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    tmp.mkdir(parents=True)
-    try:
+    with partial_dir(out, ReportError) as tmp:
         written = []
         for file, caption, draw in plan:
             fig = draw()
@@ -121,10 +117,4 @@ def make_report(bag_path: Path | str, out: Path | str, skip_s: float | None = No
         (tmp / "summary.md").write_text(to_markdown(run, written, notes))
         (tmp / "summary.html").write_text(to_html(run, written, notes))
         (tmp / "indices.json").write_text(run.indices.to_json() + "\n")
-        if out.exists():
-            raise ReportError(f"{out}: output appeared while the report was being drawn")
-        tmp.rename(out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return ReportResult(out, tuple(written), tuple(notes))
