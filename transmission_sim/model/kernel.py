@@ -120,7 +120,7 @@ from .elements.gear_mesh import (
     backlash_region,
     clearance_law,
     mesh_error,
-    mesh_stiffness,
+    mesh_terms,
 )
 from .elements.load_torque import LOAD_C, LOAD_TORQUE, load_law
 from .elements.nl_dispatch import nl_torque
@@ -233,12 +233,15 @@ def _mesh_force(y, n, mesh_body, mesh_par, mesh_exact, mesh_harm, mesh_harm_star
     """(F (N), loss (W)) of mesh j at state ``y``: time-varying stiffness (003 eq. 4), transmission
     error (mesh_profile.py), backlash and damping (``gear_mesh.clearance_law``), with ``full`` the
     oil film (002 eq. 7-9)."""
-    d, dd = _mesh_gap(y, n, mesh_body, mesh_par, mesh_harm, mesh_harm_start, j, full)
+    d, dd = _mesh_delta(y, n, mesh_body, mesh_par, j, full)
     i0 = mesh_harm_start[j]
     i1 = mesh_harm_start[j + 1]
     k = mesh_par[j, MESH_K]
-    if i1 > i0:
-        k = mesh_stiffness(y[mesh_body[j, BODY_A]], k, mesh_harm, i0, i1)  # 003 eq. 4
+    if i1 > i0:  # 003 eq. 4 and the profile's no-load error (mesh_profile.py), as _mesh_gap, in one pass
+        a = mesh_body[j, BODY_A]
+        k, e, de = mesh_terms(y[a], y[n + a], k, mesh_harm, i0, i1)
+        d -= e
+        dd -= de
     force, loss = clearance_law(d, dd, k, mesh_par[j, MESH_C], mesh_par[j, MESH_XB], mesh_par[j, MESH_SIGMA],
                                 mesh_par[j, MESH_DAMP_ALWAYS], mesh_exact[j], mesh_mode[j])  # 004 eq. 13 / 14 # fmt: skip
     if full and mesh_oil[j, OIL_ON] > 0.0:

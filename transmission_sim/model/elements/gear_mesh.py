@@ -78,6 +78,7 @@ __all__ = [
     "backlash_smoothed",
     "mesh_error",
     "mesh_stiffness",
+    "mesh_terms",
 ]
 
 # packed row of a mesh (CompiledModel.mesh_par columns); planetary meshes use the same row
@@ -374,6 +375,24 @@ def mesh_stiffness(theta_a: float, k_m: float, harm: np.ndarray, i0: int, i1: in
         if harm[j, HARM_KIND] == HARM_STIFFNESS:
             k += harm[j, HARM_AMPLITUDE] * math.cos(harm[j, HARM_ORDER] * theta_a - harm[j, HARM_PHASE])  # 003 eq. 4, 2*pi*r*f_m*t -> r*z_a*theta_a
     return k
+
+
+@njit(cache=True, _nrt=False)
+def mesh_terms(theta_a: float, omega_a: float, k_m: float, harm: np.ndarray, i0: int,
+               i1: int) -> tuple[float, float, float]:
+    """(k (N/m), e (m), de/dt (m/s)) in one pass over the mesh's rows: ``mesh_stiffness`` and
+    ``mesh_error`` together (the force law needs both; the same sums in the same order)."""
+    k = k_m
+    e = 0.0
+    de = 0.0
+    for j in range(i0, i1):
+        arg = harm[j, HARM_ORDER] * theta_a - harm[j, HARM_PHASE]
+        if harm[j, HARM_KIND] == HARM_STIFFNESS:
+            k += harm[j, HARM_AMPLITUDE] * math.cos(arg)  # 003 eq. 4
+        else:
+            e += harm[j, HARM_AMPLITUDE] * math.cos(arg)  # mesh_profile.py: e(phi) series
+            de -= harm[j, HARM_AMPLITUDE] * harm[j, HARM_ORDER] * omega_a * math.sin(arg)
+    return k, e, de
 
 
 @njit(cache=True, _nrt=False)
