@@ -28,7 +28,8 @@ Then the realtime node set (issue 13's HIL case): ``dct_upshift_1_to_4`` at 1 ms
 with ``--quick``; the TCU log's last command is held past its 6.48 s), every node in its own
 process, recording on: the five processes' CPU together (CPUs, the same /diagnostics windows;
 ceiling 1.0, shown as "headroom" = 1 - CPUs with floor 0), the real-time factor, step-start
-jitter and step busy time p99, and the platform stalls of a SCHED_OTHER busy loop measured just
+jitter and step busy time p99, how long /clock trails the state it dates (it waits for the
+states' acknowledgement by every reader), and the platform stalls of a SCHED_OTHER busy loop measured just
 before (``bench_realtime.platform_stalls``).
 """
 
@@ -164,6 +165,8 @@ def realtime_cpu(quick: bool, tmp: Path, domain_id: int | None) -> tuple[dict, l
             Row(f"{tag}: real-time factor", summary.real_time_factor, "-"),
             Row(f"{tag}: step-start jitter p99", rt.get("jitter_p99_ms", float("nan")), "ms"),
             Row(f"{tag}: step busy time p99", rt.get("step_p99_ms", float("nan")), "ms"),
+            Row(f"{tag}: /clock after its state, mean", rt.get("clock_lag_mean_ms", float("nan")), "ms"),
+            Row(f"{tag}: /clock after its state, longest", rt.get("clock_lag_max_ms", float("nan")), "ms"),
             Row(f"{tag}: platform stalls > 2 ms (SCHED_OTHER loop, 5 s before)", stalls["gaps_per_s"], "1/s"),
             Row(f"{tag}: platform stall longest", stalls["max_gap_ms"], "ms")]
     return data, rows

@@ -126,7 +126,8 @@ class RunSummary:
             lines += [f"realtime         overruns {r['overruns']}, dropped deadlines {r['dropped_deadlines']}, "
                       f"jitter p50 {r['jitter_p50_ms']:.3f} / p99 {r['jitter_p99_ms']:.3f} / max {r['jitter_max_ms']:.3f} ms, "
                       f"step time p99 {r.get('step_p99_ms', 0.0):.3f} / max {r.get('step_max_ms', 0.0):.3f} ms, "
-                      f"late inputs {r['late_inputs']} (policy {r['late_policy']})"]
+                      f"late inputs {r['late_inputs']} (policy {r['late_policy']}), "
+                      f"/clock after its state mean {r.get('clock_lag_mean_ms', 0.0):.2f} / max {r.get('clock_lag_max_ms', 0.0):.0f} ms"]
         lines += ["peak RSS         " + ", ".join(f"{n} {mb:.0f} MB" for n, mb in self.peak_rss_mb.items())]
         if self.cpu_per_step_ms and self.exchange_step_ms > 0:  # headroom: step CPU against the period
             lines += ["CPU per step     " + ", ".join(f"{n} {ms:.3g} ms ({ms / self.exchange_step_ms:.0%})"
@@ -179,6 +180,10 @@ def child_env(domain_id: int, discovery: str) -> dict[str, str]:
     # writer sends no heartbeat with its samples, so readers acknowledge only at the periodic
     # heartbeat (3 s), and /clock, sent once the states are acknowledged, lagged by up to 3 s (a
     # 3 s realtime run of the default scenario took 5.9 s to finish against 3.0 s asynchronous).
+    # A 5 ms writer heartbeat (a data_writer default profile) bounds that lag but keeps little of
+    # the saving: 60 s realtime DCT at 1 ms, interleaved, 1.16 / 1.22 CPUs against 1.22 / 1.29
+    # asynchronous, and /clock after its state 43 / 36 ms mean (447 / 330 max) against 9 / 12 ms
+    # (97 / 121 max) asynchronous (session 12, the integrator's clock_lag_mean_ms / _max_ms).
     env.setdefault("RMW_FASTRTPS_PUBLICATION_MODE", "ASYNCHRONOUS")
     return env
 
@@ -414,7 +419,8 @@ def run_nodes(scenario_path: Path, scenario: Any, overrides: dict[str, Any], out
         real_time_factor=float(integ.get("real_time_factor", 0.0)),
         connect_wall_s=float(integ.get("connect_wall_s", 0.0)),
         realtime={k: integ[k] for k in ("overruns", "dropped_deadlines", "jitter_p50_ms", "jitter_p99_ms",
-                                        "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy") if k in integ},
+                                        "jitter_max_ms", "step_p99_ms", "step_max_ms", "late_inputs", "late_policy",
+                                        "clock_lag_mean_ms", "clock_lag_max_ms") if k in integ},
         bag_path=out, message_counts=counts, domain_id=domain_id,
         interrupted=bool(interrupted["signal"]), failures=failures, peak_rss_mb=peaks,
         steps_recorded=recorded, run_end=end,

@@ -33,6 +33,11 @@ def test_realtime_run_is_paced_and_reports_its_counters(tmp_path):
     assert rt["late_policy"] == "catch_up"
     assert 0.0 <= rt["jitter_p50_ms"] <= rt["jitter_p99_ms"] <= rt["jitter_max_ms"]
     assert set(rt["late_inputs"]) == {"/engine/excitation", "/tcu/command"}
+    # /clock waits for the states' acknowledgement: a whole number of 4 ms steps behind, the mean
+    # no more than the longest, and never a heartbeat period (Fast DDS's 3 s) behind
+    assert 0.0 <= rt["clock_lag_mean_ms"] <= rt["clock_lag_max_ms"] < 1000.0
+    assert rt["clock_lag_max_ms"] / 4.0 == pytest.approx(round(rt["clock_lag_max_ms"] / 4.0))
+    assert "/clock after its state" in summary.to_text()
     # headroom per node: CPU time per step, every node measured, a node cannot use more than the wall time
     assert set(summary.cpu_per_step_ms) == {"recorder", "housing_estimator", "engine_excitation", "tcu_replay",
                                            "driveline_integrator"}

@@ -164,6 +164,8 @@ class DrivelineIntegrator(Node):
         self.clock_pub = self.create_publisher(Clock, "/clock", STEP_QOS)
         self.request_pub = self.create_publisher(Clock, INPUT_REQUEST_TOPIC, STEP_QOS)
         self.clock_steps = 0  # /clock has been published up to t_(clock_steps)
+        self.clock_lag_max_steps = 0  # the most steps a /clock went out after its state (acknowledgement wait)
+        self.clock_lag_sum_steps = 0  # summed over every /clock, for the mean
         self.state_pub = self.create_publisher(DrivelineState, "/driveline/state", STEP_QOS)
         self.bearing_pub = (None if self.bearing_map is None else  # no geometry: the topic does not exist
                             self.create_publisher(BearingForces, "/driveline/bearing_forces", STEP_QOS))
@@ -342,6 +344,10 @@ def _publish_clock(node: DrivelineIntegrator, steps_done: int, wait_s: float = 0
         return  # not yet: the next step tries again
     for k in range(node.clock_steps + 1, steps_done + 1):
         node.clock_pub.publish(node.encode_clock(k * node.step_ns))
+    lag = steps_done - (node.clock_steps + 1)  # steps between state clock_steps+1's publish and its /clock
+    node.clock_lag_max_steps = max(node.clock_lag_max_steps, lag)
+    n = steps_done - node.clock_steps  # each of the n clocks waited lag, lag-1, ..., 0 steps
+    node.clock_lag_sum_steps += n * (n - 1) // 2
     node.clock_steps = steps_done
 
 
@@ -560,7 +566,16 @@ def realtime_loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> d
             if ps.real_time_factor > 0 else 0.0, "real_time_factor": ps.real_time_factor,
             "overruns": ps.overruns, "dropped_deadlines": ps.dropped_deadlines,
             "jitter_p50_ms": ps.jitter_p50_ms, "jitter_p99_ms": ps.jitter_p99_ms, "jitter_max_ms": ps.jitter_max_ms,
-            "step_p99_ms": ps.step_p99_ms, "step_max_ms": ps.step_max_ms, "late_inputs": late, "late_policy": node.late_policy}
+            "step_p99_ms": ps.step_p99_ms, "step_max_ms": ps.step_max_ms, "late_inputs": late, "late_policy": node.late_policy,
+            **_clock_lag(node)}
+
+
+def _clock_lag(node: DrivelineIntegrator) -> dict[str, float]:
+    """How long /clock trailed the states it dates (it waits for their acknowledgement, module
+    docstring), in ms of exchange steps: the mean over every /clock and the longest."""
+    step_ms = node.step_ns / 1e6
+    return {"clock_lag_mean_ms": node.clock_lag_sum_steps / max(node.clock_steps, 1) * step_ms,
+            "clock_lag_max_ms": node.clock_lag_max_steps * step_ms}
 
 
 def main(args: list[str] | None = None) -> None:
