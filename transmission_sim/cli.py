@@ -162,8 +162,8 @@ def _indices_order_track(args: argparse.Namespace) -> int:
     """``indices --order-track``: the window and run-up tables (text, or ``--json``), ``--plot`` PNG."""
     if not args.order_track:
         raise ValueError("--cycles and --plot go with --order-track")
-    if args.shift_events or args.clunk:
-        raise ValueError("--order-track does not combine with --shift-events or --clunk")
+    if args.shift_events or args.clunk or args.sound:
+        raise ValueError("--order-track does not combine with --shift-events, --clunk or --sound")
     plot = Path(args.plot) if args.plot is not None else None
     if plot is not None and plot.exists():
         raise FileExistsError(f"{plot}: --plot file already exists; choose a new one")
@@ -188,8 +188,10 @@ def cmd_indices(args: argparse.Namespace) -> int:
     if args.order_track or args.cycles is not None or args.plot is not None:
         return _indices_order_track(args)
     _note_incomplete(Path(args.bag))
+    if args.mic is not None and args.sound is None:
+        raise ValueError("--mic goes with --sound FILE")
     table = indices_from_bag(Path(args.bag), skip_s=args.skip)
-    if not (args.shift_events or args.clunk):
+    if not (args.shift_events or args.clunk or args.sound):
         print(table.to_json() if args.json else table.to_text())
         return 0
     doc: dict[str, Any] = json.loads(table.to_json())
@@ -208,6 +210,13 @@ def cmd_indices(args: argparse.Namespace) -> int:
         doc["clunk"] = json.loads(to_json(clunk))
         text += ["", "clunk indices per event window (peak-to-peak and RMS of the housing acceleration)",
                  format_table(clunk)]
+    if args.sound:
+        from transmission_sim.sound.table import format_sound, sound_from_bag, sound_to_json
+
+        sound = sound_from_bag(Path(args.bag), Path(args.sound), args.mic, skip_s=table.skip_s)
+        doc["sound"] = sound_to_json(sound)
+        text += ["", "sound per event window and for the run (ISO 532-1 loudness, DIN 45692 sharpness, "
+                     "Daniel & Weber roughness)", format_sound(sound)]
     print(json.dumps(doc, indent=2) if args.json else "\n".join(text))
     return 0
 
@@ -261,13 +270,17 @@ def cmd_listen(args: argparse.Namespace) -> int:
             sep = ""
         if not sep or not window[1] > window[0]:  # type: ignore[index]
             raise ValueError(f"--window {args.window!r}: expected START:END in seconds, START < END")
-    res = listen(Path(args.bag), args.channel, Path(args.out), rate_hz=args.rate, full_scale_m_s2=args.full_scale,
-                 window_s=window)
+    if args.sound is None and args.channel is None:
+        raise ValueError("give --channel CH (a housing channel) or --sound FRF [--mic NAME] (a microphone)")
+    if args.sound is not None and args.channel is not None:
+        raise ValueError("--channel is a housing channel; with --sound, name the microphone with --mic")
+    res = listen(Path(args.bag), args.channel if args.sound is None else args.mic, Path(args.out), rate_hz=args.rate,
+                 full_scale=args.full_scale, window_s=window, sound_transfer=args.sound, event=args.event)
     c = res.calibration
     print(f"wav              {res.wav} ({c.sample_rate_hz} Hz from {c.source_rate_hz:g} Hz, 32-bit float)\n"
-          f"full scale       1.0 = {c.full_scale_m_s2:g} m/s^2 ({res.calibration_file})\n"
-          f"channel          {c.channel}: peak {res.peak_m_s2:.4g} m/s^2, RMS {res.rms_m_s2:.4g} m/s^2, "
-          f"{c.start_s:g}-{c.end_s:g} s")
+          f"full scale       1.0 = {c.full_scale:g} {c.unit} ({res.calibration_file})\n"
+          f"signal           {c.quantity}: peak {res.peak:.4g} {c.unit}, RMS {res.rms:.4g} {c.unit}, "
+          f"{c.start_s:g}-{c.end_s:g} s" + (f"\nevent            {c.event}" if c.event else ""))
     return 0
 
 
@@ -336,6 +349,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped (s); default: the run's indices.skip_s")
     p.add_argument("--shift-events", action="store_true", help="also the shift events found (000 event kinds)")
     p.add_argument("--clunk", action="store_true", help="also peak-to-peak / RMS housing acceleration per event window")
+    p.add_argument("--sound", default=None, metavar="FRF",
+                   help="also loudness, sharpness and roughness at a microphone per event window and for the run, "
+                        "through this sound-transfer set (CSV / UFF58, e.g. config/sound/synthetic_sound_p1.csv)")
+    p.add_argument("--mic", default=None, metavar="NAME", help="--sound: the set's microphone (default its first)")
     p.add_argument("--order-track", action="store_true",
                    help="instead: indices per window of engine cycles against engine speed, and a run-up table "
                         "in 25 rpm bins (docs/reports_and_sweeps.md)")
@@ -373,13 +390,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr (shown only on a terminal)")
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
     p.set_defaults(func=cmd_report)
-    p = sub.add_parser("listen", help="one /housing/acceleration channel as a calibrated WAV (band-limited resampling)")
+    p = sub.add_parser("listen", help="a housing channel or a microphone's sound pressure as a calibrated WAV")
     p.add_argument("bag", help="bag directory")
-    p.add_argument("--channel", required=True, help="a /housing/acceleration channel name")
+    p.add_argument("--channel", default=None, help="a /housing/acceleration channel name")
+    p.add_argument("--sound", default=None, metavar="FRF",
+                   help="instead: the sound pressure at a microphone through this sound-transfer set (CSV / UFF58)")
+    p.add_argument("--mic", default=None, metavar="NAME", help="--sound: the set's microphone (default its first)")
+    p.add_argument("--event", type=int, default=None, metavar="N",
+                   help="event window N of the clunk table (1-based, as indices --sound lists them), "
+                        "with 0.25 s before and after")
     p.add_argument("--out", required=True, metavar="FILE.wav", help="WAV file (must not exist); calibration in FILE.json")
     p.add_argument("--rate", type=int, default=48000, choices=[44100, 48000], help="audio sample rate (Hz)")
     p.add_argument("--full-scale", type=float, default=None, metavar="M_S2",
-                   help="acceleration at digital full scale (m/s^2); default the peak rounded up to 1/2/5 x 10^k")
+                   help="signal at digital full scale (m/s^2, or Pa with --sound); default the peak rounded up to 1/2/5 x 10^k")
     p.add_argument("--window", default=None, metavar="START:END", help="sim-time window (s); default the whole run")
     p.set_defaults(func=cmd_listen)
     p = sub.add_parser("paper", help="one seed paper's reproduced results beside the paper's values (Markdown, HTML)")

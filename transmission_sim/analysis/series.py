@@ -33,7 +33,7 @@ import numpy.typing as npt
 from transmission_sim.analysis.errors import AnalysisError
 from transmission_sim.bag import BagError, BagReader
 
-__all__ = ["EXCLUDE_KEY", "SKIP_KEY", "STATE_TOPIC", "DrivelineSeries", "MeshSeries", "read_mesh_series"]
+__all__ = ["EXCLUDE_KEY", "SKIP_KEY", "STATE_TOPIC", "DrivelineSeries", "MeshSeries", "read_mesh_series", "stored_skip_s"]
 
 STATE_TOPIC: Final = "/driveline/state"
 
@@ -122,6 +122,15 @@ def _seconds(time_ns: int) -> float:
     return sec + nanosec * 1e-9
 
 
+def stored_skip_s(path: Path, custom_data: dict[str, str]) -> float:
+    """The run's ``indices.skip_s`` as recorded in metadata.yaml (:data:`SKIP_KEY`), else 0 (s)."""
+    stored = custom_data.get(SKIP_KEY, "0")
+    try:
+        return float(stored)
+    except ValueError as err:
+        raise AnalysisError(f"{path}: metadata.yaml custom_data {SKIP_KEY!r} = {stored!r} is not a number") from err
+
+
 def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> DrivelineSeries:
     """Read the ``/driveline/state`` series of a bag.
 
@@ -138,14 +147,7 @@ def read_mesh_series(bag_path: Path | str, skip_s: float | None = 0.0) -> Drivel
     try:
         with BagReader(path) as reader:
             if skip_s is None:
-                stored = reader.custom_data.get(SKIP_KEY, "0")
-                try:
-                    skip_s = float(stored)
-                except ValueError as err:
-                    raise AnalysisError(
-                        f"{path}: metadata.yaml custom_data {SKIP_KEY!r} = {stored!r} is not a "
-                        "number"
-                    ) from err
+                skip_s = stored_skip_s(path, reader.custom_data)
             if not skip_s >= 0.0:
                 raise AnalysisError(f"{path}: skip_s must be >= 0 s, got {skip_s!r}")
             msgs = [m for _, _, m in reader.messages([STATE_TOPIC])]

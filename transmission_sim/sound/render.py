@@ -1,12 +1,20 @@
-"""Render one housing-acceleration channel of a bag to a calibrated WAV file (issue 15).
+"""Render one housing-acceleration channel of a bag, or the sound pressure at a microphone, to a
+calibrated WAV file (issue 15).
+
+- **What**: a ``/housing/acceleration`` channel (m/s^2), or, with a sound-transfer set, the pressure
+  at one of its microphones (Pa, :func:`transmission_sim.sound.transfer.pressure_at`, computed over
+  the whole record and then cut to the window).
+- **When**: the whole run, a ``window_s``, or event window N of the clunk table (``event``, 1-based
+  as ``indices --sound`` numbers them) with :data:`EVENT_CONTEXT_S` before and after it, so the
+  event is heard in its context.
 
 - **Resampling** (:func:`resample`): from the bag's sample rate to the audio rate by polyphase
   filtering (``scipy.signal.resample_poly``, Kaiser-windowed FIR, beta 8.6): band-limited, so the
   content below both Nyquist frequencies keeps its level. The ratio is the exact fraction of the
   two rates when they are integers (10 kHz -> 48 kHz: 24/5).
 - **Calibration**: the WAV holds 32-bit float samples ``x / full_scale``; full scale (1.0) is
-  ``full_scale_m_s2`` (m/s^2), stated in the sidecar ``FILE.json`` (:class:`Calibration`). Reading back (:func:`read_wav` times full scale) gives the
-  acceleration. A sample beyond full scale is refused (it would clip), naming the peak.
+  ``full_scale`` in ``unit`` (m/s^2 or Pa), stated in the sidecar ``FILE.json``
+  (:class:`Calibration`). Reading back (:func:`read_wav` times full scale) gives the signal. A sample beyond full scale is refused (it would clip), naming the peak.
 - Written to a temporary name and renamed: nothing half-written looks like a finished file.
 """
 
@@ -27,10 +35,13 @@ from scipy.signal import resample_poly
 from transmission_sim.analysis.clunk import housing_series_from_bag
 from transmission_sim.analysis.errors import AnalysisError
 
-__all__ = ["AUDIO_RATES_HZ", "Calibration", "ListenResult", "listen", "read_wav", "resample", "write_wav"]
+__all__ = ["AUDIO_RATES_HZ", "EVENT_CONTEXT_S", "Calibration", "ListenResult", "listen", "read_wav", "resample",
+           "write_wav"]
 
 AUDIO_RATES_HZ = (44100, 48000)
 """Audio sample rates ``listen`` writes (Hz)."""
+EVENT_CONTEXT_S = 0.25
+"""Sound rendered before and after an event window (s)."""
 
 
 @dataclass(frozen=True)
@@ -38,16 +49,22 @@ class Calibration:
     """What a WAV file of ``listen`` means.
 
     Attributes:
-        full_scale_m_s2: housing acceleration at digital full scale 1.0 (m/s^2).
+        full_scale: the signal at digital full scale 1.0, in ``unit``.
+        unit: ``m/s^2`` (a housing channel) or ``Pa`` (a microphone).
+        quantity: ``housing acceleration <channel>`` or ``sound pressure <microphone>``.
         sample_rate_hz: the WAV's sample rate (Hz).
-        source_rate_hz: the bag's sample rate of the channel (Hz).
-        channel: the ``/housing/acceleration`` channel.
+        source_rate_hz: the bag's sample rate of the housing channels (Hz).
+        channel: the ``/housing/acceleration`` channel, or the microphone.
         bag: the bag read.
         start_s, end_s: the time window rendered (s, sim time).
-        frf_set: the FRF set that produced the channel (the shipped ones are synthetic).
+        frf_set: the FRF set that produced the accelerations (the shipped ones are synthetic).
+        sound_transfer: the sound-transfer set and its file, ``""`` for an acceleration.
+        event: the event window rendered (``"N: kind element start..end"``), ``""`` if none.
     """
 
-    full_scale_m_s2: float
+    full_scale: float
+    unit: str
+    quantity: str
     sample_rate_hz: int
     source_rate_hz: float
     channel: str
@@ -55,6 +72,8 @@ class Calibration:
     start_s: float
     end_s: float
     frf_set: str
+    sound_transfer: str = ""
+    event: str = ""
 
 
 @dataclass(frozen=True)
@@ -62,8 +81,8 @@ class ListenResult:
     wav: Path
     calibration_file: Path
     calibration: Calibration
-    peak_m_s2: float
-    rms_m_s2: float
+    peak: float
+    rms: float
 
 
 def resample(x: npt.ArrayLike, rate_in_hz: float, rate_out_hz: float) -> np.ndarray:
@@ -98,51 +117,78 @@ def read_wav(path: Path | str) -> tuple[int, np.ndarray]:
     return int(rate), np.asarray(data, dtype=np.float64)
 
 
-def listen(bag: Path | str, channel: str, out: Path | str, rate_hz: int = 48000, full_scale_m_s2: float | None = None,
-           window_s: tuple[float, float] | None = None) -> ListenResult:
-    """Render channel ``channel`` of the bag's ``/housing/acceleration`` to the WAV file ``out``.
+def listen(bag: Path | str, channel: str | None, out: Path | str, rate_hz: int = 48000,
+           full_scale: float | None = None, window_s: tuple[float, float] | None = None,
+           sound_transfer: Path | str | None = None, event: int | None = None) -> ListenResult:
+    """Render a housing channel, or with ``sound_transfer`` the pressure at microphone ``channel``
+    (default the set's first), of the bag to the WAV file ``out`` (module docstring).
 
     Args:
         rate_hz: 44100 or 48000.
-        full_scale_m_s2: acceleration at full scale; default the resampled channel's peak in the
+        full_scale: signal at full scale (m/s^2 or Pa); default the resampled signal's peak in the
             window, rounded up to 1, 2 or 5 times a power of ten.
         window_s: (start, end) sim time to render; default the whole run.
+        event: 1-based event window of the clunk table instead of ``window_s``.
 
     Raises:
-        AnalysisError: unreadable bag, unknown channel (naming the channels), empty window.
-        ValueError: a bad rate or full scale, or a signal that would clip.
+        AnalysisError: unreadable bag or set, unknown channel or microphone (naming those there
+            are), an event number out of range (naming how many there are), empty window.
+        ValueError: a bad rate or full scale, ``window_s`` with ``event``, a signal that would clip.
     """
     out = Path(out)
     if rate_hz not in AUDIO_RATES_HZ:
         raise ValueError(f"--rate {rate_hz}: expected one of {', '.join(map(str, AUDIO_RATES_HZ))} Hz")
+    if window_s is not None and event is not None:
+        raise ValueError("--window and --event: give one of them")
     if out.exists():
         raise FileExistsError(f"{out}: output already exists; choose a new --out")
     series = housing_series_from_bag(bag)
-    if channel not in series.channel_names:
-        raise AnalysisError(f"{bag}: /housing/acceleration has no channel {channel!r} "
-                            f"(channels: {', '.join(series.channel_names)})")
-    t = series.time_s
-    x = series.acceleration_m_s2[:, series.channel_names.index(channel)]
-    start, end = window_s if window_s is not None else (float(t[0]), float(t[-1]) + series.sample_period_s)
-    keep = (t >= start) & (t < end)
-    if not keep.any():
-        raise AnalysisError(f"{bag}: no /housing/acceleration sample in {start:g}..{end:g} s "
-                            f"(the run covers {t[0]:g}..{t[-1]:g} s)")
-    x = x[keep]
     source_rate = 1.0 / series.sample_period_s
-    y = resample(x, source_rate, rate_hz)
-    peak = float(np.max(np.abs(x)))
-    if full_scale_m_s2 is None:  # the resampled peak: band-limited interpolation can overshoot the samples
-        full_scale_m_s2 = _round_up(float(np.max(np.abs(y))))
-    if not full_scale_m_s2 > 0.0:
-        raise ValueError(f"--full-scale {full_scale_m_s2!r}: must be > 0 m/s^2")
-    cal = Calibration(full_scale_m_s2, rate_hz, source_rate, channel, str(bag), start, end, series.frf_set)
-    write_wav(out, y, rate_hz, full_scale_m_s2)
+    if sound_transfer is None:
+        if channel is None or channel not in series.channel_names:
+            raise AnalysisError(f"{bag}: /housing/acceleration has no channel {channel!r} "
+                                f"(channels: {', '.join(series.channel_names)})")
+        y_all = resample(series.acceleration_m_s2[:, series.channel_names.index(channel)], source_rate, rate_hz)
+        unit, quantity, transfer_text = "m/s^2", f"housing acceleration {channel}", ""
+    else:
+        from transmission_sim.sound.transfer import load_sound_transfer, pressure_at
+
+        transfer = load_sound_transfer(sound_transfer)
+        p = pressure_at(series, transfer, channel, rate_hz)
+        y_all, channel = p.pressure_pa, p.microphone
+        unit, quantity, transfer_text = "Pa", f"sound pressure {channel}", f"{transfer.name} ({sound_transfer})"
+    t0 = float(series.time_s[0])
+    record_end = float(series.time_s[-1]) + series.sample_period_s
+    event_text = ""
+    if event is not None:
+        from transmission_sim.sound.table import event_windows
+
+        windows = event_windows(bag)
+        if not 1 <= event <= len(windows):
+            raise AnalysisError(f"{bag}: --event {event}: the run has {len(windows)} event window(s)"
+                                + (f" (1..{len(windows)}, listed by indices --sound)" if windows else ""))
+        w = windows[event - 1]
+        event_text = f"{event}: {w.kind} {w.element} {w.start_s:.4f}..{w.end_s:.4f} s"
+        window_s = (max(t0, w.start_s - EVENT_CONTEXT_S), min(record_end, w.end_s + EVENT_CONTEXT_S))
+    start, end = window_s if window_s is not None else (t0, record_end)
+    i0 = max(0, int(math.ceil((start - t0) * rate_hz - 1e-9)))
+    i1 = min(y_all.size, int(math.ceil((end - t0) * rate_hz - 1e-9)))
+    if i1 <= i0:
+        raise AnalysisError(f"{bag}: no /housing/acceleration sample in {start:g}..{end:g} s "
+                            f"(the run covers {t0:g}..{record_end:g} s)")
+    y = y_all[i0:i1]
+    if full_scale is None:  # the resampled peak: band-limited interpolation can overshoot the samples
+        full_scale = _round_up(float(np.max(np.abs(y))))
+    if not full_scale > 0.0:
+        raise ValueError(f"--full-scale {full_scale!r}: must be > 0 {unit}")
+    cal = Calibration(full_scale, unit, quantity, rate_hz, source_rate, channel, str(bag), start, end,
+                      series.frf_set, transfer_text, event_text)
+    write_wav(out, y, rate_hz, full_scale)
     side = out.with_suffix(".json")
     tmp = side.with_name(f".{side.name}.partial-{os.getpid()}")
     tmp.write_text(json.dumps(asdict(cal), indent=2) + "\n")
     os.replace(tmp, side)
-    return ListenResult(out, side, cal, peak, float(np.sqrt(np.mean(x * x))))
+    return ListenResult(out, side, cal, float(np.max(np.abs(y))), float(np.sqrt(np.mean(y * y))))
 
 
 def _round_up(peak: float) -> float:
