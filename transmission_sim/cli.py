@@ -244,7 +244,10 @@ def cmd_report(args: argparse.Namespace) -> int:
             bar.total_s = planned
             bar.update(done)
 
-        result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip, progress=drawn)
+        if args.mic is not None and args.sound is None:
+            raise ValueError("--mic goes with --sound FRF")
+        result = make_report(Path(args.bag), Path(args.out), skip_s=args.skip, progress=drawn,
+                             sound_transfer=args.sound, microphone=args.mic)
     print(f"report           {result.out / 'summary.html'}\nfigures          {len(result.figures)} PNG")
     return 0
 
@@ -389,6 +392,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="report directory (must not exist)")
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr (shown only on a terminal)")
     p.add_argument("--skip", type=float, default=None, metavar="S", help="transient skipped by the indices (s); default: the run's indices.skip_s")
+    p.add_argument("--sound", default=None, metavar="FRF",
+                   help="also the sound at a microphone through this sound-transfer set: loudness / sharpness per "
+                        "event and a WAV with an audio player for the run and every event")
+    p.add_argument("--mic", default=None, metavar="NAME", help="--sound: the set's microphone (default its first)")
     p.set_defaults(func=cmd_report)
     p = sub.add_parser("listen", help="a housing channel or a microphone's sound pressure as a calibrated WAV")
     p.add_argument("bag", help="bag directory")

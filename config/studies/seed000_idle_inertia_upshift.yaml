@@ -12,7 +12,8 @@ description: >-
   clunk indices per shift event.
 scenario: ../scenarios/dct_upshift_1_to_4.yaml
 mode: grid
-metrics: [clunk]
+metrics: [clunk, sound]
+sound_transfer: ../sound/synthetic_sound_p1.csv
 parameters:
   - path: model.bodies.gear2.inertia_kg_m2
     values: [0.001395, 0.0014475, 0.0015, 0.0015525, 0.001605]

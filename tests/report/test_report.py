@@ -55,12 +55,20 @@ def report(bag, tmp_path_factory):
     return make_report(bag, tmp_path_factory.mktemp("rep") / "report")
 
 
+def _has_orders() -> bool:
+    """The scenario's engine has firing orders (harmonics), so the report marks and cuts them."""
+    return bool(yaml.safe_load(SCENARIO.read_text())["engine"].get("harmonics"))
+
+
 def test_every_expected_figure_at_the_fixed_size(report):
     expected = {"speeds.png", "coupling_torques.png", "housing_acceleration.png", "housing_psd.png",
-                "rattle_index.png"}
-    for m in _meshes():
-        expected |= {f"mesh_{m}_force.png", f"mesh_{m}_displacement.png", f"mesh_{m}_acceleration.png"}
-    expected |= {f"housing_spectrogram_{c}.png" for c in _channels()}
+                "housing_third_octave.png", "rattle_index.png"}
+    for m in _meshes():  # the engine body is in the bag: a Campbell diagram per mesh and channel
+        expected |= {f"mesh_{m}_force.png", f"mesh_{m}_displacement.png", f"mesh_{m}_acceleration.png",
+                     f"mesh_{m}_campbell.png"}
+    expected |= {f"housing_campbell_{c}.png" for c in _channels()}
+    assert _has_orders()
+    expected |= {"housing_order_cuts.png", "mesh_order_cuts.png"}
     written = {p.name for p in report.out.glob("*.png")}
     assert written == expected
     assert FIGURE_PIXELS == (1000, 400)
@@ -71,7 +79,8 @@ def test_every_expected_figure_at_the_fixed_size(report):
 
 
 def test_summary_lists_every_index_and_mesh(report):
-    index_names = [f.name for f in dataclasses.fields(MeshIndices) if f.name != "name"]
+    # displacements are shown in um, under their field name without the unit suffix _m
+    index_names = [_page_name(f.name) for f in dataclasses.fields(MeshIndices) if f.name != "name"]
     overall = ["overall_rattle_index", "total_power_loss_w", "skip_s", "analysed_s"]
     assert set(overall) <= {f.name for f in dataclasses.fields(IndexTable)}
     for page in ("summary.md", "summary.html"):
@@ -82,6 +91,22 @@ def test_summary_lists_every_index_and_mesh(report):
             assert mesh in text, (page, mesh)
         for png in report.out.glob("*.png"):
             assert png.name in text, (page, png.name)
+
+
+def _page_name(field: str) -> str:
+    return field[:-2] if field.endswith("_m") else field
+
+
+def test_summary_shows_displacements_in_micrometres(report):
+    md = (report.out / "summary.md").read_text()
+    header = next(line for line in md.splitlines() if line.startswith("| index | unit | meaning |"))
+    meshes = [c.strip() for c in header.strip("|").split("|")[3:]]
+    row = next(line for line in md.splitlines() if line.startswith("| `half_backlash` | um"))
+    cells = [float(c.strip()) for c in row.strip("|").split("|")[3:]]
+    # the model file states the backlash in metres; the page shows it in um
+    stated = {c["name"]: c["half_backlash_m"] for c in yaml.safe_load(MODEL.read_text())["couplings"]
+              if c["type"] == "gear_mesh"}
+    assert cells == pytest.approx([stated[m] * 1e6 for m in meshes], rel=1e-9)
 
 
 def test_summary_numbers_are_the_bag_indices(bag, report):
@@ -167,7 +192,7 @@ def test_report_of_each_seed_scenario(name, duration_s, tmp_path):
     for png in pngs:
         assert png.stat().st_size > 5000, png.name
         assert _png_size(png) == FIGURE_PIXELS, png.name
-    index_names = [f.name for f in dataclasses.fields(MeshIndices) if f.name != "name"]
+    index_names = [_page_name(f.name) for f in dataclasses.fields(MeshIndices) if f.name != "name"]
     text = (rep.out / "summary.md").read_text()
     for item in index_names + [p.name for p in pngs] + meshes:
         assert item in text, item

@@ -121,6 +121,11 @@ class RunData:
         events: Event windows (see the module docstring), time order.
         custom_data: metadata.yaml ``custom_data`` (scenario name, overrides, skip).
         topics: ``{topic: (msgtype, count)}``.
+        engine: Engine speed and orders (:mod:`.nvh`), ``None`` when the scenario does not load.
+        shift_events: The 000 shift events (:mod:`transmission_sim.analysis.shift_events`) of a run
+            with a TCU, ``()`` otherwise.
+        clunk: The clunk table of a run with events and housing acceleration, else ``None``.
+        notes: What could not be read, and why.
     """
 
     bag_path: Path
@@ -131,6 +136,10 @@ class RunData:
     events: tuple[EventWindow, ...]
     custom_data: dict[str, str]
     topics: dict[str, tuple[str, int]]
+    engine: Any = None
+    shift_events: tuple[Any, ...] = ()
+    clunk: Any = None
+    notes: tuple[str, ...] = ()
 
 
 def _stamp_s(msg: Any) -> float:
@@ -265,13 +274,59 @@ def read_run(bag_path: Path | str, skip_s: float | None = None) -> RunData:
     events = _events_from_metadata(path, custom)
     if events is None:
         events = event_windows_from_tcu(tcu) if tcu is not None else ()
+    housing = _read_housing(path, msgs[HOUSING_TOPIC])
+    notes: list[str] = []
+    engine, model = _engine(path, custom, series, notes)
+    shift, clunk = _shift_and_clunk(path, model, tcu is not None, housing is not None, notes)
     return RunData(
         bag_path=path,
         series=series,
         indices=mesh_indices(skipped),
-        housing=_read_housing(path, msgs[HOUSING_TOPIC]),
+        housing=housing,
         tcu=tcu,
         events=events,
         custom_data=custom,
         topics=topics,
+        engine=engine,
+        shift_events=shift,
+        clunk=clunk,
+        notes=tuple(notes),
     )
+
+
+def _engine(path: Path, custom: dict[str, str], series: DrivelineSeries, notes: list[str]) -> tuple[Any, Any]:
+    """(EngineTrack or None, the run's model or None) from the scenario the bag names."""
+    from transmission_sim.analysis.run_scenario import scenario_of_bag
+    from transmission_sim.report.nvh import engine_orders, engine_track
+
+    try:
+        scenario = scenario_of_bag(path, custom, "the engine speed and orders are read from the scenario")
+    except AnalysisError as err:
+        notes.append(f"No Campbell diagram or order cuts: {err}")
+        return None, None
+    track = engine_track(series, str(scenario.engine.body), engine_orders(scenario))
+    if track is None:
+        notes.append(f"No Campbell diagram or order cuts: engine body {scenario.engine.body!r} is not in the bag.")
+        return None, scenario.model
+    if not track.orders:
+        notes.append("No engine-order lines or order cuts: the scenario has no firing orders (no engine "
+                     "harmonics, no firing_torque element).")
+    return track, scenario.model
+
+
+def _shift_and_clunk(path: Path, model: Any, has_tcu: bool, has_housing: bool,
+                     notes: list[str]) -> tuple[tuple[Any, ...], Any]:
+    """The 000 shift events (a run with a TCU) and the clunk table (with housing acceleration too)."""
+    if not has_tcu or model is None:
+        return (), None
+    from transmission_sim.analysis.clunk import clunk_from_bag, windows_from_events
+    from transmission_sim.analysis.shift_events import shift_events_from_bag
+
+    try:
+        events = tuple(shift_events_from_bag(path, model))
+        if not events or not has_housing:
+            return events, None
+        return events, clunk_from_bag(path, model, windows=windows_from_events(events))
+    except AnalysisError as err:
+        notes.append(f"No shift-event or clunk table: {err}")
+        return (), None

@@ -36,10 +36,13 @@ __all__ = [
     "housing_acceleration",
     "housing_psd",
     "housing_spectrogram",
+    "impact_times",
+    "line_style",
     "mesh_acceleration",
     "mesh_displacement",
     "mesh_force",
     "new_figure",
+    "place_legend",
     "rattle_index_bars",
     "speeds",
     "tcu_clutches",
@@ -105,17 +108,47 @@ def _shade(ax: Axes, run: RunData) -> None:
     for i, ev in enumerate(run.events):
         ax.axvspan(ev.start_s, ev.end_s, color="tab:orange", alpha=0.18, zorder=0,
                    label="event window" if i == 0 else None)
-        ax.annotate(ev.name, xy=(0.5 * (ev.start_s + ev.end_s), 1.0), xycoords=("data", "axes fraction"),
-                    ha="center", va="bottom", fontsize=8, color="tab:orange")
+        # inside the axes, three heights in turn: neighbouring labels and the title never overlap
+        ax.annotate(ev.name, xy=(0.5 * (ev.start_s + ev.end_s), 0.98 - 0.06 * (i % 3)),
+                    xycoords=("data", "axes fraction"), ha="center", va="top", fontsize=7, color="tab:orange",
+                    bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7})
+
+
+LEGEND_INSIDE_MAX: Final = 8
+"""Legends with more entries go to a panel right of the axes, in columns of LEGEND_ROWS."""
+LEGEND_ROWS: Final = 16
 
 
 def _finish(ax: Axes, title: str, ylabel: str, xlabel: str = "time (s)", legend: bool = True) -> None:
-    ax.set_title(title)
+    ax.set_title(title, fontsize=10)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    if legend and ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
+    if legend:
+        place_legend(ax)
+
+
+def place_legend(ax: Axes) -> None:
+    """Up to LEGEND_INSIDE_MAX entries inside the axes where they hide least; more in a panel
+    right of the axes (columns of LEGEND_ROWS), so the plot keeps its size and every entry stays
+    readable."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return
+    if len(handles) <= LEGEND_INSIDE_MAX:
+        ax.legend(loc="best", fontsize=8, framealpha=0.8)
+    else:
+        ax.figure.legend(handles, labels, loc="outside right upper", fontsize=7, framealpha=0.8,
+                         ncols=math.ceil(len(handles) / LEGEND_ROWS))
+
+
+def line_style(j: int, n: int) -> dict[str, object]:
+    """Colour and dash of line j of n: tab10 for up to 10 lines, else tab20 with a second dash
+    pattern once its 20 colours are used, so no two lines of a figure look alike."""
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab10" if n <= 10 else "tab20"]
+    return {"color": cmap(j % cmap.N), "ls": ("-", "--", ":")[(j // cmap.N) % 3]}
 
 
 def speeds(run: RunData) -> Figure:
@@ -124,7 +157,8 @@ def speeds(run: RunData) -> Figure:
     s = run.series
     _shade(ax, run)
     for j, name in enumerate(s.body_names):
-        ax.plot(s.step_time_s, s.speed_rad_s[:, j] * RPM_PER_RAD_S, lw=0.9, label=name)
+        ax.plot(s.step_time_s, s.speed_rad_s[:, j] * RPM_PER_RAD_S, lw=0.9, label=name,
+                **line_style(j, len(s.body_names)))
     _finish(ax, "Body speeds (/driveline/state speed_rad_s)", "speed (rpm)")
     return fig
 
@@ -135,9 +169,9 @@ def coupling_torques(run: RunData) -> Figure:
     s = run.series
     mesh_names = {m.name for m in s.meshes}
     _shade(ax, run)
-    for j, name in enumerate(s.coupling_names):
-        if name not in mesh_names:
-            ax.plot(s.step_time_s, s.coupling_torque_nm[:, j], lw=0.9, label=name)
+    shown = [(j, name) for j, name in enumerate(s.coupling_names) if name not in mesh_names]
+    for i, (j, name) in enumerate(shown):
+        ax.plot(s.step_time_s, s.coupling_torque_nm[:, j], lw=0.9, label=name, **line_style(i, len(shown)))
     _finish(ax, "Coupling torques: clutch / damper, shafts, drags (/driveline/state coupling_torque_nm)",
             "transmitted torque (N m)")
     return fig
@@ -160,12 +194,30 @@ def mesh_displacement(run: RunData, mesh: str) -> Figure:
     m = run.series.mesh(mesh)
     xb_um = m.half_backlash_m * 1e6
     _shade(ax, run)
-    ax.plot(*envelope(m.time_s, m.displacement_m * 1e6), lw=0.6, color="tab:blue", label="delta")
-    ax.axhline(+xb_um, color="tab:red", lw=1.0, ls="--", label=f"+x_b = {xb_um:g} um (drive flank)")
-    ax.axhline(-xb_um, color="tab:green", lw=1.0, ls="--", label=f"-x_b = {-xb_um:g} um (coast flank)")
+    # the limits behind the trace (delta sits on +x_b while the drive flank is in contact)
+    ax.axhline(+xb_um, color="tab:red", lw=0.8, ls=(0, (4, 3)), zorder=1, label=f"+x_b = {xb_um:.4g} um (drive flank)")
+    ax.axhline(-xb_um, color="tab:green", lw=0.8, ls=(0, (4, 3)), zorder=1, label=f"-x_b = {-xb_um:.4g} um (coast flank)")
+    ax.plot(*envelope(m.time_s, m.displacement_m * 1e6), lw=0.6, color="tab:blue", zorder=3, label="delta")
+    drive, coast = impact_times(m.time_s, m.displacement_m, m.half_backlash_m)
+    if drive.size:
+        ax.plot(drive, np.full(drive.size, xb_um), "v", ms=3, color="tab:red", zorder=4,
+                label=f"drive-flank impacts, whole run ({drive.size})")
+    if coast.size:
+        ax.plot(coast, np.full(coast.size, -xb_um), "^", ms=3, color="tab:green", zorder=4,
+                label=f"coast-flank impacts, whole run ({coast.size})")
     _finish(ax, f"Relative displacement along the line of action, {mesh}",
             "relative displacement delta (um)")
     return fig
+
+
+def impact_times(time_s: FloatArray, displacement_m: FloatArray, half_backlash_m: float) -> tuple[FloatArray, FloatArray]:
+    """Times (s) of the drive- and coast-flank impacts: entries into delta > x_b and delta < -x_b
+    (the samples :func:`transmission_sim.analysis.indices.classify_impacts` counts)."""
+    from transmission_sim.analysis.indices import contact_state
+
+    state = contact_state(displacement_m, half_backlash_m)
+    entered = np.flatnonzero(state[1:] != state[:-1]) + 1
+    return time_s[entered[state[entered] == 1]], time_s[entered[state[entered] == -1]]
 
 
 def mesh_acceleration(run: RunData, mesh: str) -> Figure:

@@ -2,8 +2,10 @@
 
 Sections: run facts (bag, scenario, overrides, duration, topics), the index table of
 :class:`~transmission_sim.analysis.IndexTable` (one row per index, named by its field of
-:class:`~transmission_sim.analysis.MeshIndices`, one column per mesh), the overall values, the
-event windows and the figures.
+:class:`~transmission_sim.analysis.MeshIndices`, one column per mesh; displacements in um), the
+overall values, the event windows, the shift events and the clunk table (a run with a TCU and
+housing acceleration), the sound table with an audio player per event (``report --sound``) and
+the figures.
 """
 
 from __future__ import annotations
@@ -13,13 +15,15 @@ import html
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, Final
 
 from transmission_sim.analysis import MeshIndices
 from transmission_sim.bag.run_end import RUN_END_KEY, incomplete_note
 from transmission_sim.report.data import RunData
 
-__all__ = ["INDEX_UNITS", "OVERALL_INDICES", "index_rows", "to_html", "to_markdown"]
+__all__ = ["INDEX_UNITS", "OVERALL_INDICES", "UM_FIELDS", "Section", "SoundPage", "clunk_rows", "index_rows",
+           "sections", "shift_rows", "to_html", "to_markdown"]
 
 INDEX_UNITS: Final[dict[str, tuple[str, str]]] = {
     "half_backlash_m": ("m", "half backlash x_b"),
@@ -58,16 +62,138 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
+UM_FIELDS: Final = ("half_backlash_m", "displacement_min_m", "displacement_max_m", "dte_mean_m", "dte_rms_m",
+                     "dte_ptp_m")
+"""Displacement indices, shown in um on the page (``indices.json`` keeps SI metres)."""
+
+
 def index_rows(run: RunData) -> list[tuple[str, str, str, list[str]]]:
-    """Per-mesh index rows: (field name, unit, description, value per mesh); every field but ``name``."""
+    """Per-mesh index rows: (name, unit, description, value per mesh); every field but ``name``.
+    Displacements (:data:`UM_FIELDS`) are shown in um under their name without ``_m``."""
     rows = []
     for field in dataclasses.fields(MeshIndices):
         if field.name == "name":
             continue
         unit, what = INDEX_UNITS.get(field.name, ("", ""))
-        rows.append((field.name, unit, what,
-                     [_fmt(getattr(m, field.name)) for m in run.indices.meshes]))
+        values = [getattr(m, field.name) for m in run.indices.meshes]
+        name = field.name
+        if name in UM_FIELDS:
+            name, unit = name[: -len("_m")], "um"
+            values = [v * 1e6 if isinstance(v, float) else v for v in values]
+        rows.append((name, unit, what, [_fmt(v) for v in values]))
     return rows
+
+
+def clunk_rows(run: RunData) -> list[list[str]]:
+    """Clunk table rows of the magnitude channels (``<point>_mag``): kind, element, event, window,
+    channel, p-p and RMS (m/s^2), status; the per-axis rows are in ``indices --clunk --json``."""
+    if run.clunk is None:
+        return []
+    rows = [r for r in run.clunk.rows if r.channel.endswith("_mag")] or list(run.clunk.rows)
+    return [[r.kind, r.element, f"{r.event_s:.4f}", f"{r.start_s:.4f}-{r.end_s:.4f}", r.channel,
+             _fmt(r.peak_to_peak_m_s2), _fmt(r.rms_m_s2), r.status] for r in rows]
+
+
+CLUNK_HEADER: Final = ("event", "element", "event (s)", "window (s)", "channel", "p-p (m/s^2)", "RMS (m/s^2)", "status")
+SHIFT_HEADER: Final = ("time (s)", "event", "element", "command (s)", "delay (ms)", "detail")
+
+
+def shift_rows(run: RunData) -> list[list[str]]:
+    """Shift-event rows (000 kinds): time, kind, element, command time, delay (ms), detail."""
+    out = []
+    for e in run.shift_events:
+        has_cmd = math.isfinite(e.command_time_s)
+        out.append([f"{e.time_s:.4f}", e.kind.value, e.element, f"{e.command_time_s:.4f}" if has_cmd else "-",
+                    f"{1e3 * (e.time_s - e.command_time_s):.1f}" if has_cmd else "-", e.detail])
+    return out
+
+
+@dataclass(frozen=True)
+class Section:
+    """A table of the page: title, a sentence before it, header and rows; a cell of an ``audio``
+    column is a WAV file name (an audio player in the HTML page, a link in Markdown)."""
+
+    title: str
+    intro: str
+    header: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    audio_column: int = -1
+
+
+@dataclass(frozen=True)
+class SoundPage:
+    """What ``report --sound`` adds: the sound table and the WAV file of the run and of each event."""
+
+    table: Any  # transmission_sim.sound.table.SoundTable
+    run_wav: str
+    event_wavs: tuple[str, ...]
+
+
+def sections(run: RunData, sound: SoundPage | None = None) -> list[Section]:
+    """The tables after the event windows: shift events, clunk, sound (those the run has)."""
+    out = []
+    if run.shift_events:
+        out.append(Section("Shift events", "Seed 000 event kinds found in /tcu/command and /driveline/state "
+                           "(analysis/shift_events.py); delay = event - command.", SHIFT_HEADER,
+                           tuple(tuple(r) for r in shift_rows(run))))
+    if run.clunk is not None:
+        synth = " The housing FRF set is SYNTHETIC: compare variants, not absolute values." \
+            if run.clunk.frf_set.startswith("synthetic") else ""
+        out.append(Section("Clunk per event window", "Peak-to-peak and RMS of the housing acceleration magnitude "
+                           "per shift-event window (10 ms before to 50 ms after; cross-shifts span both clutches)."
+                           + synth, CLUNK_HEADER, tuple(tuple(r) for r in clunk_rows(run))))
+    if sound is not None:
+        t = sound.table
+        note = " SYNTHETIC transfer or FRF set: for listening and ranking, not absolute levels." if t.synthetic else ""
+        rows = [("run", f"after {t.skip_s:g} s", "", f"{t.run.start_s:.3f}-{t.run.end_s:.3f}", *_sound_cells(t.run),
+                 sound.run_wav)]
+        rows += [(str(r.number), r.kind, r.element, f"{r.metrics.start_s:.3f}-{r.metrics.end_s:.3f}",
+                  *_sound_cells(r.metrics), wav) for r, wav in zip(t.rows, sound.event_wavs, strict=True)]
+        out.append(Section("Sound at the microphone",
+                           f"Microphone {t.microphone} through {t.transfer} ({', '.join(t.channels)}): level, "
+                           "ISO 532-1 loudness (stationary N, time-varying max and N5), DIN 45692 sharpness, "
+                           "Daniel & Weber roughness (- for windows under 0.2 s). Each event's sound is played "
+                           "with 0.25 s before and after it; the WAV's JSON sidecar states its full scale in Pa."
+                           + note, SOUND_HEADER, tuple(rows), audio_column=len(SOUND_HEADER) - 1))
+    return out
+
+
+SOUND_HEADER: Final = ("#", "event", "element", "window (s)", "L_p (dB)", "N (sone)", "N max (sone)",
+                       "N5 (sone)", "S (acum)", "R (asper)", "audio")
+
+
+def _sound_cells(m: Any) -> tuple[str, ...]:
+    return tuple(_fmt(float(v)) for v in (m.spl_db, m.loudness_sone, m.loudness_max_sone, m.loudness_n5_sone,
+                                          m.sharpness_acum, m.roughness_asper))
+
+
+def _md_section(sec: Section) -> list[str]:
+    out = ["", f"## {sec.title}", "", sec.intro, ""]
+    if not sec.rows:
+        return out + ["None."]
+    out += ["| " + " | ".join(sec.header) + " |", "|" + "---|" * len(sec.header)]
+    for row in sec.rows:
+        cells = [f"[{c}]({c})" if j == sec.audio_column and c else _md_cell(c) for j, c in enumerate(row)]
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def _html_section(sec: Section) -> list[str]:
+    e = html.escape
+    out = [f"<h2>{e(sec.title)}</h2>", f"<p>{e(sec.intro)}</p>"]
+    if not sec.rows:
+        return out + ["<p>None.</p>"]
+    out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in sec.header) + "</tr>")
+    for row in sec.rows:
+        cells = []
+        for j, c in enumerate(row):
+            if j == sec.audio_column and c:
+                cells.append(f'<td><audio controls preload="none" src="{e(c)}"></audio></td>')
+            else:
+                cls = ' class="n"' if c[:1].isdigit() or c[:1] == "-" and c[1:2].isdigit() else ""
+                cells.append(f"<td{cls}>{e(c)}</td>")
+        out.append("<tr>" + "".join(cells) + "</tr>")
+    return out + ["</table>"]
 
 
 def _facts(run: RunData) -> list[tuple[str, str]]:
@@ -100,7 +226,8 @@ def _md_cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def to_markdown(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[str] = ()) -> str:
+def to_markdown(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[str] = (),
+                sound: SoundPage | None = None) -> str:
     """The summary page in Markdown; ``figures`` = (file name, caption)."""
     title = run.custom_data.get("transmission_sim.scenario", run.bag_path.name)
     out = [f"# Run report: {title}", ""]
@@ -119,6 +246,8 @@ def to_markdown(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequenc
         out += [f"| {_md_cell(e.name)} | {e.start_s:.4f} | {e.end_s:.4f} |" for e in run.events]
     else:
         out.append("None in this run (no `transmission_sim.events` in metadata.yaml, constant TCU command).")
+    for sec in sections(run, sound):
+        out += _md_section(sec)
     if notes:
         out += ["", "## Notes", ""] + [f"- {n}" for n in notes]
     out += ["", "## Figures", ""]
@@ -127,7 +256,8 @@ def to_markdown(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequenc
     return "\n".join(out).rstrip() + "\n"
 
 
-def to_html(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[str] = ()) -> str:
+def to_html(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[str] = (),
+            sound: SoundPage | None = None) -> str:
     """The summary page as a self-contained HTML file (images referenced by relative path)."""
     e = html.escape
     title = run.custom_data.get("transmission_sim.scenario", run.bag_path.name)
@@ -159,6 +289,8 @@ def to_html(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[st
     else:
         parts.append("<p>None in this run (no <code>transmission_sim.events</code> in metadata.yaml, "
                      "constant TCU command).</p>")
+    for sec in sections(run, sound):
+        parts += _html_section(sec)
     if notes:
         parts += ["<h2>Notes</h2>", "<ul>"] + [f"<li>{e(n)}</li>" for n in notes] + ["</ul>"]
     parts.append("<h2>Figures</h2>")

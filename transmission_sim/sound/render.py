@@ -26,17 +26,18 @@ import os
 from dataclasses import asdict, dataclass
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 from scipy.io import wavfile
 from scipy.signal import resample_poly
 
-from transmission_sim.analysis.clunk import housing_series_from_bag
+from transmission_sim.analysis.clunk import HousingSeries, housing_series_from_bag
 from transmission_sim.analysis.errors import AnalysisError
 
 __all__ = ["AUDIO_RATES_HZ", "EVENT_CONTEXT_S", "Calibration", "ListenResult", "listen", "read_wav", "resample",
-           "write_wav"]
+           "write_calibrated", "write_wav"]
 
 AUDIO_RATES_HZ = (44100, 48000)
 """Audio sample rates ``listen`` writes (Hz)."""
@@ -171,18 +172,37 @@ def listen(bag: Path | str, channel: str | None, out: Path | str, rate_hz: int =
         event_text = f"{event}: {w.kind} {w.element} {w.start_s:.4f}..{w.end_s:.4f} s"
         window_s = (max(t0, w.start_s - EVENT_CONTEXT_S), min(record_end, w.end_s + EVENT_CONTEXT_S))
     start, end = window_s if window_s is not None else (t0, record_end)
+    return _write(out, y_all, rate_hz, t0, start, end, full_scale, unit=unit, quantity=quantity, channel=channel,
+                  series=series, bag=str(bag), transfer=transfer_text, event=event_text)
+
+
+def write_calibrated(out: Path, pressure: Any, start_s: float, end_s: float, series: HousingSeries, transfer: str,
+                     event: str, bag: str) -> ListenResult:
+    """The pressure of ``pressure`` (:class:`~transmission_sim.sound.transfer.Pressure`) in
+    ``[start_s, end_s)`` (cut to the record) as a WAV with its calibration sidecar (``report --sound``)."""
+    t0 = pressure.t0_s
+    end = t0 + pressure.pressure_pa.size / pressure.rate_hz
+    return _write(out, pressure.pressure_pa, pressure.rate_hz, t0, max(start_s, t0), min(end_s, end), None,
+                  unit="Pa", quantity=f"sound pressure {pressure.microphone}", channel=pressure.microphone,
+                  series=series, bag=bag, transfer=transfer, event=event)
+
+
+def _write(out: Path, y_all: np.ndarray, rate_hz: int, t0: float, start: float, end: float,
+           full_scale: float | None, *, unit: str, quantity: str, channel: str, series: HousingSeries, bag: str,
+           transfer: str, event: str) -> ListenResult:
+    """Cut ``y_all`` (sampled at ``rate_hz`` from ``t0``) to ``[start, end)``, write the WAV and its JSON."""
     i0 = max(0, int(math.ceil((start - t0) * rate_hz - 1e-9)))
     i1 = min(y_all.size, int(math.ceil((end - t0) * rate_hz - 1e-9)))
     if i1 <= i0:
         raise AnalysisError(f"{bag}: no /housing/acceleration sample in {start:g}..{end:g} s "
-                            f"(the run covers {t0:g}..{record_end:g} s)")
+                            f"(the run covers {t0:g}..{t0 + y_all.size / rate_hz:g} s)")
     y = y_all[i0:i1]
     if full_scale is None:  # the resampled peak: band-limited interpolation can overshoot the samples
         full_scale = _round_up(float(np.max(np.abs(y))))
     if not full_scale > 0.0:
         raise ValueError(f"--full-scale {full_scale!r}: must be > 0 {unit}")
-    cal = Calibration(full_scale, unit, quantity, rate_hz, source_rate, channel, str(bag), start, end,
-                      series.frf_set, transfer_text, event_text)
+    cal = Calibration(full_scale, unit, quantity, rate_hz, 1.0 / series.sample_period_s, channel, bag, start, end,
+                      series.frf_set, transfer, event)
     write_wav(out, y, rate_hz, full_scale)
     side = out.with_suffix(".json")
     tmp = side.with_name(f".{side.name}.partial-{os.getpid()}")

@@ -56,7 +56,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s of every point (s)")
     p.add_argument("--retry-failed", action="store_true", help="rerun points whose stored result failed")
     p.add_argument("--metrics", metavar="NAMES", help="comma-separated: rattle (default), clunk (000 clunk indices per shift "
-                                     "window; needs housing.frf), indices (every numeric rattle index)")
+                                     "window; needs housing.frf), indices (every numeric rattle index), sound "
+                                     "(loudness per shift window; with --sound-transfer)")
+    p.add_argument("--sound-transfer", metavar="FRF", help="the sound-transfer set of --metrics sound (CSV / UFF58, "
+                                                          "e.g. config/sound/synthetic_sound_p1.csv)")
     p.add_argument("--ensemble", type=int, metavar="N",
                    help="run every point as N >= 2 members (engine.mean_torque_nm * (1 + k * 1e-9)) and report the "
                         "mean and 95 %% interval of each metric (default: the study's ensemble, else one run; "
@@ -84,6 +87,7 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         axes = list(plan.axes)
         mode, samples, seed = plan.mode, plan.samples, plan.seed
         scenario, name, metrics, ensemble, trend = plan.scenario, plan.name, plan.metrics, plan.ensemble, plan.trend
+        sound = plan.sound_transfer
     else:
         if not args.scenario:
             raise SweepError("give a SCENARIO (or --study FILE)")
@@ -91,8 +95,13 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         fixed, axes = {}, []
         mode, samples, seed = "grid", 0, None
         metrics, ensemble, trend = ("rattle",), 0, SweepPlan.trend
+        sound = None
     if args.metrics:
         metrics = tuple(m.strip() for m in args.metrics.split(",") if m.strip())
+    if getattr(args, "sound_transfer", None):
+        sound = Path(args.sound_transfer)
+    if "sound" not in metrics:
+        sound = None  # --metrics without sound over a study that has it
     for a in axes_from_cli(params):
         # a single-valued --set is a fixed override (on top of a study: it replaces the study's)
         if len(a.spec.values) == 1 and not a.linked:
@@ -125,7 +134,8 @@ def plan_from_args(args: argparse.Namespace, study: str | None = None) -> SweepP
         raise SweepError("no parameter to sweep: give a --set PATH=VALUES with more than one value")
     return SweepPlan(scenario=Path(scenario), axes=tuple(axes),
                      mode=mode, samples=samples,  # type: ignore[arg-type]
-                     seed=seed, fixed=fixed, name=name, metrics=metrics, ensemble=ensemble, trend=trend)
+                     seed=seed, fixed=fixed, name=name, metrics=metrics, ensemble=ensemble, trend=trend,
+                     sound_transfer=sound)
 
 
 def run(args: argparse.Namespace) -> int:

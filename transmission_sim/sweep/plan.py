@@ -32,6 +32,8 @@ Study file (YAML; ``scenario`` relative to the study file)::
     duration_s: 1.5             # optional: run.duration_s
     metrics: [rattle]           # optional: rattle (default) and/or clunk (000 per shift window)
                                 #   and/or indices (every numeric index of the IndexTable)
+                                #   and/or sound (loudness, sharpness, roughness per shift window)
+    sound_transfer: ../sound/synthetic_sound_p1.csv   # with metrics sound: the sound-transfer set
     ensemble: 16                # optional: N perturbed members per point, mean and 95 % interval
     trend: [gear_5.rattle_index_w]   # optional: metrics the ensemble trend lines judge (default: the overall RI)
     set: {indices.skip_s: 1.0}  # optional fixed overrides
@@ -67,7 +69,7 @@ __all__ = [
 ]
 
 Mode = Literal["grid", "samples"]
-METRIC_KINDS = ("rattle", "clunk", "indices")
+METRIC_KINDS = ("rattle", "clunk", "indices", "sound")
 """Metric groups a point can report (``SweepPlan.metrics``; worker.run_point)."""
 
 ENSEMBLE_EPS = 1e-9
@@ -143,7 +145,10 @@ class SweepPlan:
         name: Study name ("" for a command-line sweep).
         metrics: What each point reports: ``rattle`` (rattle indices and losses per mesh) and/or
             ``clunk`` (000 clunk indices per shift-event window, from the housing acceleration)
-            and/or ``indices`` (every numeric index of the IndexTable, a superset of ``rattle``).
+            and/or ``indices`` (every numeric index of the IndexTable, a superset of ``rattle``)
+            and/or ``sound`` (loudness, sharpness and roughness at a microphone per shift-event
+            window and for the run, :mod:`transmission_sim.sound.table`).
+        sound_transfer: The sound-transfer set of ``sound`` (required with it).
         ensemble: Members per point (>= 2), 0 = one run per point.
         ensemble_eps: Relative torque step between members (> 0).
         ensemble_first: k of the first member (>= 0; another value draws other members).
@@ -163,6 +168,7 @@ class SweepPlan:
     ensemble_eps: float = ENSEMBLE_EPS
     ensemble_first: int = 0
     trend: tuple[str, ...] = ("overall_rattle_index_sqrt_w",)
+    sound_transfer: Path | None = None
 
     def __post_init__(self) -> None:
         if not self.axes and (not self.ensemble or self.mode == "samples"):  # an ensemble of one grid point needs none
@@ -183,6 +189,10 @@ class SweepPlan:
         bad = [m for m in self.metrics if m not in METRIC_KINDS]
         if bad or not self.metrics:
             raise SweepError(f"metrics: expected one or more of {', '.join(METRIC_KINDS)}, got {list(self.metrics)}")
+        if ("sound" in self.metrics) != (self.sound_transfer is not None):
+            raise SweepError("sound_transfer: give the sound-transfer set with metrics sound, and only then")
+        if self.sound_transfer is not None and not Path(self.sound_transfer).is_file():
+            raise SweepError(f"sound_transfer: {self.sound_transfer}: no such file")
         if self.mode not in ("grid", "samples"):
             raise SweepError(f"mode must be grid or samples, got {self.mode!r}")
         if self.mode == "samples" and self.samples < 1:
@@ -334,7 +344,7 @@ def load_study(path: Path | str) -> SweepPlan:
     if not isinstance(raw, dict):
         raise SweepError(f"{path}: expected a mapping")
     known = {"name", "description", "scenario", "mode", "samples", "seed", "duration_s", "set", "parameters",
-             "metrics", "ensemble", "trend"}
+             "metrics", "ensemble", "trend", "sound_transfer"}
     unknown = sorted(set(raw) - known)
     if unknown:
         raise SweepError(f"{path}: {unknown[0]}: unknown key (keys: {', '.join(sorted(known))})")
@@ -381,8 +391,12 @@ def load_study(path: Path | str) -> SweepPlan:
     trend = raw.get("trend", ["overall_rattle_index_sqrt_w"])
     if not isinstance(trend, list) or not trend or not all(isinstance(t, str) for t in trend):
         raise SweepError(f"{path}: trend: expected a list of metric names (e.g. gear_5.rattle_index_w), got {trend!r}")
+    sound = raw.get("sound_transfer")
+    if sound is not None and not isinstance(sound, str):
+        raise SweepError(f"{path}: sound_transfer: expected a file (relative to the study file), got {sound!r}")
+    sound_path = None if sound is None else (Path(sound) if Path(sound).is_absolute() else path.parent / sound)
     try:
-        return SweepPlan(scenario=scenario, axes=tuple(axes), mode=mode, samples=samples,
+        return SweepPlan(scenario=scenario, axes=tuple(axes), mode=mode, samples=samples, sound_transfer=sound_path,
                          seed=int(seed) if seed is not None else scenario_seed(scenario, fixed),
                          fixed=fixed, name=str(raw.get("name", path.stem)), metrics=tuple(metrics),
                          ensemble=ensemble, trend=tuple(trend))

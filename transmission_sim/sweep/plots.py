@@ -8,7 +8,9 @@
 - more than two varied parameters: no plot (the tables hold the results);
 - ``clunk`` metrics, one varied parameter, grid: per magnitude channel (``<point>_mag``) one grouped
   bar chart of the peak-to-peak housing acceleration per shift-event window (gear engagements and
-  cross-shifts on the x axis, one bar per parameter value: 000 Figures 21 / 22).
+  cross-shifts on the x axis, one bar per parameter value: 000 Figures 21 / 22);
+- ``sound`` metrics, one varied parameter, grid: the same grouped bars of the maximum
+  time-varying loudness (ISO 532-1) per shift-event window.
 
 Axes with a single value are fixed and do not count. Figures have the report size
 (:data:`transmission_sim.report.figures.FIGURE_PIXELS`).
@@ -32,7 +34,7 @@ import numpy as np  # noqa: E402
 from transmission_sim.report.figures import DPI, new_figure  # noqa: E402
 from transmission_sim.sweep.plan import Axis, SweepPlan  # noqa: E402
 
-__all__ = ["CLUNK_PLOT_KINDS", "METRIC_LABELS", "clunk_windows", "plot_metrics", "plotted_metrics"]
+__all__ = ["CLUNK_PLOT_KINDS", "METRIC_LABELS", "clunk_windows", "plot_metrics", "plotted_metrics", "sound_windows"]
 
 CLUNK_PLOT_KINDS = ("gear_engagement", "cross_shift")
 """Window kinds drawn in the clunk comparison (000 Figure 21 / 22: the gear-engaging phases)."""
@@ -172,9 +174,23 @@ def _clunk_channels(rows: Sequence[dict[str, Any]]) -> list[str]:
     return chans
 
 
-def _clunk_bars(axis: Axis, j: int, rows: Sequence[dict[str, Any]], channel: str) -> Any:
-    """Grouped bars: x = shift-event window, one bar per value of ``axis`` (000 Figure 21 / 22)."""
-    windows = clunk_windows(rows, channel)
+def sound_windows(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Window labels (``<kind>:<element>[#n]``) of the plotted kinds that have a loudness metric."""
+    out: list[str] = []
+    suffix = ".loudness_max_sone"
+    for r in rows:
+        for k in r["metrics"]:
+            if k.startswith("sound.") and k.endswith(suffix):
+                w = k[len("sound."): -len(suffix)]
+                if w.split(":", 1)[0] in CLUNK_PLOT_KINDS and w not in out:
+                    out.append(w)
+    return out
+
+
+def _window_bars(axis: Axis, j: int, rows: Sequence[dict[str, Any]], windows: Sequence[str],
+                 key: Any, ylabel: str, title: str) -> Any:
+    """Grouped bars: x = shift-event window, one bar per value of ``axis`` (000 Figure 21 / 22);
+    ``key(window)`` is the metric drawn."""
     fig, ax = new_figure()
     n = len(axis.spec.values)
     width = 0.8 / max(n, 1)
@@ -183,12 +199,12 @@ def _clunk_bars(axis: Axis, j: int, rows: Sequence[dict[str, Any]], channel: str
         vals = np.full(len(windows), math.nan)
         for r in rows:
             if r["coords"][j] == i:
-                vals = np.array([_value(r, f"clunk.{w}.{channel}.peak_to_peak_m_s2") for w in windows])
+                vals = np.array([_value(r, key(w)) for w in windows])
         ax.bar(x - 0.4 + (i + 0.5) * width, np.nan_to_num(vals, nan=0.0), width, label=_fmt(v))
     ax.set_xticks(x, [w.replace(":", "\n", 1) for w in windows], fontsize=7)
     ax.set_xlabel("shift-event window (kind, element)")
-    ax.set_ylabel(f"peak-to-peak |a| at {channel[:-4]} (m/s^2)")
-    ax.set_title(f"clunk: peak-to-peak housing acceleration per shift event, by {axis.path}", fontsize=10)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{title}, by {axis.path}", fontsize=10)
     ax.legend(title=axis.path.rsplit(".", 1)[-1], fontsize=7, title_fontsize=7)
     ax.grid(True, axis="y", alpha=0.3)
     return fig
@@ -296,6 +312,17 @@ def plot_metrics(plan: SweepPlan, rows: Sequence[dict[str, Any]], out_dir: Path)
         for channel in _clunk_channels(rows):
             if clunk_windows(rows, channel):
                 path = out_dir / _file(f"clunk_peak_to_peak_{channel}")
-                _clunk_bars(varied[0][1], varied[0][0], rows, channel).savefig(path, dpi=DPI, format="png")
+                fig = _window_bars(varied[0][1], varied[0][0], rows, clunk_windows(rows, channel),
+                                   lambda w, c=channel: f"clunk.{w}.{c}.peak_to_peak_m_s2",
+                                   f"peak-to-peak |a| at {channel[:-4]} (m/s^2)",
+                                   "clunk: peak-to-peak housing acceleration per shift event")
+                fig.savefig(path, dpi=DPI, format="png")
                 files.append(path)
+        windows = sound_windows(rows)
+        if windows:
+            path = out_dir / _file("sound_loudness_max")
+            fig = _window_bars(varied[0][1], varied[0][0], rows, windows, lambda w: f"sound.{w}.loudness_max_sone",
+                               "loudness N max (sone, ISO 532-1)", "sound: maximum loudness per shift event")
+            fig.savefig(path, dpi=DPI, format="png")
+            files.append(path)
     return files, ""

@@ -190,20 +190,21 @@ Task = tuple[Point, str]  # the point and its bag directory
 OnResult = Callable[[Point, dict[str, Any]], None]
 
 
-def _run_inline(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], on_result: OnResult) -> None:
+def _run_inline(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], on_result: OnResult,
+                sound: str | None = None) -> None:
     for point, bag in tasks:
-        on_result(point, run_point(scenario, point.overrides, bag, metrics))
+        on_result(point, run_point(scenario, point.overrides, bag, metrics, sound))
 
 
 def _run_pool(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], workers: int,
-              on_result: OnResult) -> None:
+              on_result: OnResult, sound: str | None = None) -> None:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
     ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                              initializer=init_worker)
-    futures = {ex.submit(run_point, scenario, p.overrides, bag, metrics): p for p, bag in tasks}
+    futures = {ex.submit(run_point, scenario, p.overrides, bag, metrics, sound): p for p, bag in tasks}
     try:
         for fut in as_completed(futures):
             try:
@@ -235,13 +236,13 @@ def _connect_dask(address: str) -> Any:
 
 
 def _run_dask(scenario: str, tasks: Sequence[Task], metrics: tuple[str, ...], client: Any,
-              on_result: OnResult) -> None:
+              on_result: OnResult, sound: str | None = None) -> None:
     from distributed import as_completed
 
     run = uuid.uuid4().hex[:8]
     futures = {}
     for p, bag in tasks:
-        f = client.submit(run_point, scenario, p.overrides, bag, metrics,
+        f = client.submit(run_point, scenario, p.overrides, bag, metrics, sound,
                           key=f"sweep-point-{p.id}-{run}", pure=False)
         futures[f] = p
     try:
@@ -353,12 +354,13 @@ def run_sweep(plan: SweepPlan, out: Path | str, workers: int | None = None, sche
         bar.update(counts["done"], counts["failed"])
         if tasks:
             scen = str(scenario.resolve())
+            sound = str(plan.sound_transfer.resolve()) if plan.sound_transfer is not None else None
             if client is not None:
-                _run_dask(scen, tasks, plan.metrics, client, on_result)
+                _run_dask(scen, tasks, plan.metrics, client, on_result, sound)
             elif n_workers == 0:
-                _run_inline(scen, tasks, plan.metrics, on_result)
+                _run_inline(scen, tasks, plan.metrics, on_result, sound)
             else:
-                _run_pool(scen, tasks, plan.metrics, int(used), on_result)
+                _run_pool(scen, tasks, plan.metrics, int(used), on_result, sound)
     except KeyboardInterrupt:
         interrupted = True
     finally:

@@ -83,15 +83,38 @@ def clunk_metrics_of(table: Any) -> dict[str, Any]:
     return out
 
 
+SOUND_FIELDS = ("spl_db", "loudness_sone", "loudness_max_sone", "loudness_n5_sone", "sharpness_acum",
+                "roughness_asper")
+"""Fields of :class:`~transmission_sim.sound.metrics.SoundMetrics` a sweep reports."""
+
+
+def sound_metrics_of(table: Any) -> dict[str, Any]:
+    """Sweep metrics of a :class:`~transmission_sim.sound.table.SoundTable` (NaN -> None).
+
+    Key ``sound.<kind>:<element>.<field>`` per event window, named as :func:`clunk_metrics_of`
+    names them (``#n`` for the n-th window of a kind and element), and ``sound.run.<field>``.
+    """
+    out: dict[str, Any] = {f"sound.run.{f}": _finite(float(getattr(table.run, f))) for f in SOUND_FIELDS}
+    seen: dict[str, int] = {}
+    for row in table.rows:
+        base = f"{row.kind}:{row.element}" if row.element else row.kind
+        seen[base] = seen.get(base, 0) + 1
+        name = base if seen[base] == 1 else f"{base}#{seen[base]}"
+        for f in SOUND_FIELDS:
+            out[f"sound.{name}.{f}"] = _finite(float(getattr(row.metrics, f)))
+    return out
+
+
 def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
-              metrics: tuple[str, ...] = ("rattle",)) -> dict[str, Any]:
+              metrics: tuple[str, ...] = ("rattle",), sound_transfer: str | None = None) -> dict[str, Any]:
     """Simulate one point into ``bag_dir`` and return its metrics (module docstring).
 
     Args:
         scenario_path: Scenario YAML (absolute, so the worker's cwd does not matter).
         overrides: The point's dotted-path overrides.
         bag_dir: Bag directory of the point; a leftover of an interrupted run is removed first.
-        metrics: ``rattle``, ``indices`` and/or ``clunk`` (``SweepPlan.metrics``).
+        metrics: ``rattle``, ``indices``, ``clunk`` and/or ``sound`` (``SweepPlan.metrics``).
+        sound_transfer: The sound-transfer set of ``sound`` (``SweepPlan.sound_transfer``).
 
     Returns:
         ``{"status": "ok", "metrics": {...}, "wall_time_s": s, "cpu_time_s": s, "worker": "host:pid"}`` or
@@ -128,6 +151,10 @@ def run_point(scenario_path: str, overrides: dict[str, Any], bag_dir: str,
             from transmission_sim.analysis.clunk import clunk_from_bag
 
             values.update(clunk_metrics_of(clunk_from_bag(bag, scenario.model)))
+        if "sound" in metrics:
+            from transmission_sim.sound.table import sound_from_bag
+
+            values.update(sound_metrics_of(sound_from_bag(bag, str(sound_transfer), model=scenario.model)))
         return {"status": "ok", "metrics": values, "wall_time_s": time.monotonic() - t0,
                 "cpu_time_s": time.process_time() - c0, **info}
     except Exception as err:  # a bad point is a result, not a crash of the sweep
