@@ -196,3 +196,33 @@ def test_report_of_each_seed_scenario(name, duration_s, tmp_path):
     text = (rep.out / "summary.md").read_text()
     for item in index_names + [p.name for p in pngs] + meshes:
         assert item in text, item
+
+
+@pytest.mark.slow
+def test_a_shift_report_has_the_event_tables_and_plays_each_event(tmp_path):
+    from transmission_sim.analysis.clunk import clunk_from_bag
+    from transmission_sim.analysis.shift_events import shift_events_from_bag
+    from transmission_sim.sound import read_wav
+
+    overrides = {"run.duration_s": 0.4}
+    scenario = ROOT / "config" / "scenarios" / "dct_upshift_1_to_4.yaml"
+    simulate(load_scenario(scenario, overrides=overrides), tmp_path / "bag", overrides=overrides)
+    sound = ROOT / "config" / "sound" / "synthetic_sound_p1.csv"
+    rep = make_report(tmp_path / "bag", tmp_path / "report", sound_transfer=sound)
+    page = (rep.out / "summary.html").read_text()
+    events = shift_events_from_bag(tmp_path / "bag")
+    clunk = [r for r in clunk_from_bag(tmp_path / "bag").rows if r.channel.endswith("_mag")]
+    assert events and clunk
+    for title in ("Shift events", "Clunk per event window", "Sound at the microphone"):
+        assert f"<h2>{title}</h2>" in page
+    for e in events:
+        assert f"<td>{e.kind.value}</td>" in page
+    windows = sorted({(r.start_s, r.kind) for r in clunk})
+    wavs = sorted(rep.out.glob("sound_event_*.wav"))
+    assert len(wavs) == len(windows) and (rep.out / "sound_run.wav").exists()
+    assert page.count("<audio controls") == len(windows) + 1
+    for wav in wavs:
+        cal = json.loads(wav.with_suffix(".json").read_text())
+        rate, y = read_wav(wav)
+        assert cal["unit"] == "Pa" and rate == 48000 and 0.0 < float(np.max(np.abs(y))) <= 1.0
+        assert y.size == pytest.approx((cal["end_s"] - cal["start_s"]) * rate, abs=2)

@@ -63,3 +63,36 @@ def test_dct_point_reports_the_preselection_window_and_plots(tmp_path: Path) -> 
     with pytest.raises(SweepError, match="metrics"):  # resuming with other metrics would mix tables
         run_sweep(SweepPlan(scenario=UPSHIFT, axes=plan.axes, fixed=plan.fixed, metrics=("rattle", "clunk")),
                   tmp_path / "sweep", workers=0, progress=None)
+
+
+SOUND = ROOT / "config" / "sound" / "synthetic_sound_p1.csv"
+
+
+def test_sound_metrics_need_their_transfer_set_and_only_they() -> None:
+    axes = axes_from_cli([("set", "run.seed=1,2")])
+    with pytest.raises(SweepError, match="sound_transfer"):
+        SweepPlan(scenario=UPSHIFT, axes=axes, metrics=("clunk", "sound"))
+    with pytest.raises(SweepError, match="sound_transfer"):
+        SweepPlan(scenario=UPSHIFT, axes=axes, metrics=("clunk",), sound_transfer=SOUND)
+    with pytest.raises(SweepError, match="no such file"):
+        SweepPlan(scenario=UPSHIFT, axes=axes, metrics=("sound",), sound_transfer=ROOT / "nope.csv")
+
+
+def test_the_seed000_studies_report_loudness_beside_the_clunk_indices() -> None:
+    from transmission_sim.sweep import load_study
+
+    for name in ("seed000_idle_inertia_upshift", "seed000_idle_inertia_downshift"):
+        plan = load_study(ROOT / "config" / "studies" / f"{name}.yaml")
+        assert plan.metrics == ("clunk", "sound") and plan.sound_transfer.resolve() == SOUND
+
+
+def test_a_dct_point_reports_the_loudness_of_the_preselection_window(tmp_path: Path) -> None:
+    plan = SweepPlan(scenario=UPSHIFT, axes=axes_from_cli([("set", "model.bodies.gear2.inertia_kg_m2=0.0015,0.0016")]),
+                     fixed={"run.duration_s": 0.25}, metrics=("clunk", "sound"), sound_transfer=SOUND)
+    out = run_sweep(plan, tmp_path / "sweep", workers=2, progress=None)
+    assert (out.ok, out.failed) == (2, 0)
+    for r in json.loads(out.results_json.read_text())["points"]:
+        m = r["metrics"]
+        assert m["sound.gear_engagement:sync_2.loudness_max_sone"] >= m["sound.gear_engagement:sync_2.loudness_n5_sone"] > 0
+        assert m["sound.run.loudness_sone"] > 0 and m["sound.run.sharpness_acum"] > 0
+    assert tmp_path / "sweep" / "plots" / "sound_loudness_max.png" in out.plots

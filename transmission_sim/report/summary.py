@@ -41,6 +41,9 @@ INDEX_UNITS: Final[dict[str, tuple[str, str]]] = {
     "rel_acceleration_ptp_rad_s2": ("rad/s^2", "driven gear angular relative acceleration, p-p"),
     "rattle_index_w": ("W", "rattle index RMS(F v), 002 eq. 22-23"),
     "power_loss_w": ("W", "mean loss power of the mesh coupling"),
+    "dte_mean_m": ("m", "dynamic transmission error (delta + support x), mean"),
+    "dte_rms_m": ("m", "dynamic transmission error, RMS about its mean"),
+    "dte_ptp_m": ("m", "dynamic transmission error, peak-to-peak"),
 }
 """Unit and description of each per-mesh index (field of MeshIndices)."""
 
@@ -267,7 +270,7 @@ def to_html(run: RunData, figures: Sequence[tuple[str, str]], notes: Sequence[st
         f"<title>Run report: {e(title)}</title>",
         "<style>body{font-family:sans-serif;max-width:1060px;margin:1em auto}"
         "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 6px}"
-        "td.n{text-align:right;font-family:monospace}img{width:1000px;height:400px}</style>",
+        "td.n{text-align:right;font-family:monospace;white-space:nowrap}audio{height:28px}img{width:1000px;height:400px}</style>",
         "</head><body>", f"<h1>Run report: {e(title)}</h1>", "<ul>",
     ]
     parts += [f"<li><b>{e(k)}</b>: {e(v)}</li>" for k, v in _facts(run)]

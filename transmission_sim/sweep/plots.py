@@ -150,17 +150,21 @@ def _bars(plan: SweepPlan, axis: Axis, j: int, rows: Sequence[dict[str, Any]], k
     return fig
 
 
-def clunk_windows(rows: Sequence[dict[str, Any]], channel: str) -> list[str]:
-    """Window labels (``<kind>:<element>[#n]``) of the plotted kinds that have ``channel`` p2p metrics."""
+def _windows(rows: Sequence[dict[str, Any]], prefix: str, suffix: str) -> list[str]:
+    """Window labels ``<kind>:<element>[#n]`` of the plotted kinds in keys ``<prefix><window><suffix>``."""
     out: list[str] = []
-    suffix = f".{channel}.peak_to_peak_m_s2"
     for r in rows:
         for k in r["metrics"]:
-            if k.startswith("clunk.") and k.endswith(suffix):
-                w = k[len("clunk."): -len(suffix)]
+            if k.startswith(prefix) and k.endswith(suffix):
+                w = k[len(prefix): -len(suffix)]
                 if w.split(":", 1)[0] in CLUNK_PLOT_KINDS and w not in out:
                     out.append(w)
     return out
+
+
+def clunk_windows(rows: Sequence[dict[str, Any]], channel: str) -> list[str]:
+    """Window labels (``<kind>:<element>[#n]``) of the plotted kinds that have ``channel`` p2p metrics."""
+    return _windows(rows, "clunk.", f".{channel}.peak_to_peak_m_s2")
 
 
 def _clunk_channels(rows: Sequence[dict[str, Any]]) -> list[str]:
@@ -176,15 +180,7 @@ def _clunk_channels(rows: Sequence[dict[str, Any]]) -> list[str]:
 
 def sound_windows(rows: Sequence[dict[str, Any]]) -> list[str]:
     """Window labels (``<kind>:<element>[#n]``) of the plotted kinds that have a loudness metric."""
-    out: list[str] = []
-    suffix = ".loudness_max_sone"
-    for r in rows:
-        for k in r["metrics"]:
-            if k.startswith("sound.") and k.endswith(suffix):
-                w = k[len("sound."): -len(suffix)]
-                if w.split(":", 1)[0] in CLUNK_PLOT_KINDS and w not in out:
-                    out.append(w)
-    return out
+    return _windows(rows, "sound.", ".loudness_max_sone")
 
 
 def _window_bars(axis: Axis, j: int, rows: Sequence[dict[str, Any]], windows: Sequence[str],
