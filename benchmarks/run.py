@@ -11,6 +11,7 @@ Benchmarks (see each module's docstring and docs/benchmarks.md):
   shifting dct_upshift_1_to_4 real-time factor (integrator alone, all nodes); seed 003 sweep time
   latency  external-TCU latency (command published -> first /driveline/state reflecting it), DCT
   housing  housing estimator cost per 1 ms step, 16 bearings x 3 directions -> 3 outputs, 8192 taps
+  fmu      FMU communication step (FMPy's FMI 2 binding) against Simulator.step, default and DCT upshift
 
 Every benchmark warms its kernels up before timing. Prints one aligned table (name, value, unit,
 floor, pass/fail) and writes ``<out>/bench.json``. Floors are reported, never asserted: the exit
@@ -31,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import BenchResult, Row, jsonable, loadavg, machine_info, utc_now  # noqa: E402
 
-NAMES = ("kernel", "lsoda", "ros", "realtime", "latency", "startup", "contact", "sweep", "shifting", "housing",
+NAMES = ("kernel", "lsoda", "ros", "realtime", "latency", "startup", "contact", "sweep", "shifting", "housing", "fmu",
          "pipeline")
 
 
@@ -72,6 +73,10 @@ def _runner(name: str, args: argparse.Namespace):
         import bench_pipeline
 
         return lambda: bench_pipeline.run(args.quick, args.domain_id)
+    if name == "fmu":
+        import bench_fmu
+
+        return lambda: bench_fmu.run(args.quick)
     if name == "sweep":
         import bench_sweep
 

@@ -49,6 +49,7 @@ __all__ = [
     "TcuSchedule",
     "TcuSettings",
     "load_scenario",
+    "model_tree_of",
 ]
 
 MAX_STEPS = 10**9
@@ -336,13 +337,20 @@ def load_scenario(path: str | Path, overrides: Mapping[str, Any] | None = None, 
     return _build(tree, model_ovr, path, log)
 
 
-def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path, log: list[Asked] | None = None) -> Scenario:
-    f = Fields(tree, path, "", log)
-    name = f.string("name")
-    description = str(f.get("description", "") or "")
+def model_tree_of(path: str | Path, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The model mapping of a scenario as :func:`load_scenario` builds its model from it: the model
+    file (or inline mapping) with the scenario's and ``overrides``' ``model.`` paths applied."""
+    path = Path(path)
+    tree, model_ovr = _resolve(path, ())
+    if overrides:
+        tree, cli_model_ovr = _split_and_apply(tree, overrides, "<overrides>", "")
+        model_ovr.update(cli_model_ovr)
+    return _model_tree(Fields(tree, path, ""), model_ovr, path)[1]
 
-    # model: a file path (absolute by now) or an inline mapping
-    raw_model = f.get("model")
+
+def _model_tree(f: Fields, model_ovr: dict[str, Any], path: Path) -> tuple[object, Any]:
+    """(model file or ``<scenario>#model``, the model mapping with the overrides applied)."""
+    raw_model = f.get("model")  # a file path (absolute by now) or an inline mapping
     if isinstance(raw_model, str):
         model_file: object = raw_model
         model_tree = read_yaml(Path(raw_model))
@@ -352,6 +360,14 @@ def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path, log: lis
         raise f.error("model", f"expected a model file path or mapping, got {raw_model!r}")
     if model_ovr:
         model_tree = apply_overrides(model_tree, model_ovr, file=path, prefix="overrides.model")
+    return model_file, model_tree
+
+
+def _build(tree: dict[str, Any], model_ovr: dict[str, Any], path: Path, log: list[Asked] | None = None) -> Scenario:
+    f = Fields(tree, path, "", log)
+    name = f.string("name")
+    description = str(f.get("description", "") or "")
+    model_file, model_tree = _model_tree(f, model_ovr, path)
     model = model_from_dict(model_tree, file=str(model_file))
 
     r = f.sub("run")
