@@ -308,10 +308,14 @@ def rattle_index_bars(run: RunData) -> Figure:
     finite = ri[np.isfinite(ri) & (ri > 0)]
     if finite.size and finite.max() / finite.min() > 100.0:
         ax.set_yscale("log")
+    many = len(names) > LEGEND_INSIDE_MAX  # slanted names and upright values, so neighbours never overlap
     for bar, value in zip(bars, ri, strict=True):
         ax.annotate("-" if not math.isfinite(value) else f"{value:.3g} W",
                     xy=(bar.get_x() + bar.get_width() / 2, max(bar.get_height(), 1e-30)),
-                    ha="center", va="bottom", fontsize=9)
+                    ha="center", va="bottom", fontsize=7 if many else 9, rotation=90 if many else 0)
+    if many:
+        ax.set_xticks(range(len(names)), names, rotation=45, ha="right", fontsize=7)
+        ax.margins(y=0.25)
     _finish(ax, f"Rattle index per mesh after {table.skip_s:g} s "
                 f"(RI_overall = {table.overall_rattle_index:.4g} W^0.5, 002 eq. 24)",
             "rattle index RI (W)", xlabel="gear mesh", legend=False)
