@@ -4,9 +4,10 @@ For the default scenario and ``dct_upshift_1_to_4`` (2 s each, 0.5 s with ``--qu
 
 - **Simulator.step + housing**: the scenario's own inputs computed ahead, one ``Simulator.step`` and
   the housing estimator per exchange step (what the FMU runs inside a step), best of two;
-- **FMU step**: the FMU of the scenario (``transmission-sim fmu``) in FMPy's FMI 2 binding
-  (``fmpy.fmi2.FMU2Slave``), per step ``fmi2SetReal`` of every input, ``fmi2DoStep`` and
-  ``fmi2GetReal`` of every output, as an importing tool drives it; best of two.
+- **FMU step**: the FMU of the scenario (``transmission-sim fmu``, ``--fmi 2`` and ``--fmi 3``) in
+  FMPy's FMI binding (``fmpy.fmi2.FMU2Slave`` / ``fmpy.fmi3.FMU3Slave``), per step the setter of
+  every input, ``doStep`` and the getter of every output, as an importing tool drives it; best of
+  two.
 
 The ratio FMU / Simulator.step is the FMI overhead (pythonfmu's wrapper calls into Python per
 variable). No floor: issue 18 asks for the figure.
@@ -50,10 +51,11 @@ def simulator_step_s(scn) -> float:
     return (time.perf_counter() - t0) / scn.run.n_steps
 
 
-def fmu_step_s(scn, fmu: Path) -> float:
-    """Wall time per communication step of the FMU in FMPy's FMI 2 binding (s)."""
+def fmu_step_s(scn, fmu: Path, fmi: int) -> float:
+    """Wall time per communication step of the FMU in FMPy's FMI 2 / FMI 3 binding (s)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
 
     from transmission_sim.fmu.variables import input_values
 
@@ -61,11 +63,16 @@ def fmu_step_s(scn, fmu: Path) -> float:
     d = extract(str(fmu))
     inputs = [v for v in md.modelVariables if v.causality == "input"]
     outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName="bench")
+    cls = FMU2Slave if fmi == 2 else FMU3Slave
+    slave = cls(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
     slave.instantiate()
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
+    if fmi == 2:
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        set_values, get_values = slave.setReal, slave.getReal
+    else:
+        slave.enterInitializationMode(startTime=0.0)
+        set_values, get_values = slave.setFloat64, slave.getFloat64
     slave.exitInitializationMode()
     engines, commands = _inputs(scn)
     dt = scn.run.exchange_step_s
@@ -76,9 +83,9 @@ def fmu_step_s(scn, fmu: Path) -> float:
         rows.append([float(v[i.name]) for i in inputs])
     t0 = time.perf_counter()
     for k in range(scn.run.n_steps):
-        slave.setReal(vrs, rows[k])
+        set_values(vrs, rows[k])
         slave.doStep(currentCommunicationPoint=k * dt, communicationStepSize=dt)
-        slave.getReal(outputs)
+        get_values(outputs)
     wall = time.perf_counter() - t0
     slave.terminate()
     slave.freeInstance()
@@ -95,14 +102,16 @@ def run(quick: bool) -> BenchResult:
         path = ROOT / "config" / "scenarios" / f"{name}.yaml"
         overrides = {"run.duration_s": seconds}
         scn = load_scenario(path, overrides=overrides)
-        with tempfile.TemporaryDirectory(prefix="tsim_bench_fmu_") as tmp:
-            fmu = build_fmu(path, Path(tmp) / "d.fmu", overrides)
-            sim = min(simulator_step_s(scn) for _ in range(2))
-            fmu_s = min(fmu_step_s(scn, fmu) for _ in range(2))
-        d = {"scenario": name, "duration_s": seconds, "simulator_step_ms": sim * 1e3, "fmu_step_ms": fmu_s * 1e3,
-             "fmu_over_simulator": fmu_s / sim}
+        sim = min(simulator_step_s(scn) for _ in range(2))
+        d = {"scenario": name, "duration_s": seconds, "simulator_step_ms": sim * 1e3}
+        res.rows.append(Row(f"fmu {name}: Simulator.step + housing per step", sim * 1e3, "ms"))
+        for fmi in (2, 3):
+            with tempfile.TemporaryDirectory(prefix="tsim_bench_fmu_") as tmp:
+                fmu = build_fmu(path, Path(tmp) / "d.fmu", overrides, fmi_version=fmi)
+                fmu_s = min(fmu_step_s(scn, fmu, fmi) for _ in range(2))
+            d[f"fmi{fmi}_step_ms"] = fmu_s * 1e3
+            d[f"fmi{fmi}_over_simulator"] = fmu_s / sim
+            res.rows += [Row(f"fmu {name}: FMI {fmi} communication step (set, doStep, get)", fmu_s * 1e3, "ms"),
+                         Row(f"fmu {name}: FMI {fmi} step / Simulator.step", fmu_s / sim, "-")]
         res.data["scenarios"].append(d)
-        res.rows += [Row(f"fmu {name}: Simulator.step + housing per step", sim * 1e3, "ms"),
-                     Row(f"fmu {name}: FMU communication step (set, doStep, get)", fmu_s * 1e3, "ms"),
-                     Row(f"fmu {name}: FMU step / Simulator.step", fmu_s / sim, "-")]
     return res

@@ -292,7 +292,7 @@ def cmd_fmu(args: argparse.Namespace) -> int:
     from transmission_sim.fmu.build import MODEL_IDENTIFIER
 
     out = build_fmu(Path(args.scenario), Path(args.out), _overrides(args), fmi_version=args.fmi)
-    print(f"fmu              {out} (FMI 2.0 co-simulation, model identifier {MODEL_IDENTIFIER}, "
+    print(f"fmu              {out} (FMI {args.fmi}.0 co-simulation, model identifier {MODEL_IDENTIFIER}, "
           f"{out.stat().st_size / 1e6:.2f} MB)\nneeds           CPython 3.11 with transmission_sim installed "
           "on the importing machine (docs/fmu.md)")
     return 0
@@ -423,10 +423,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="signal at digital full scale (m/s^2, or Pa with --sound); default the peak rounded up to 1/2/5 x 10^k")
     p.add_argument("--window", default=None, metavar="START:END", help="sim-time window (s); default the whole run")
     p.set_defaults(func=cmd_listen)
-    p = sub.add_parser("fmu", help="the scenario's driveline as an FMI 2.0 co-simulation FMU (docs/fmu.md)")
+    p = sub.add_parser("fmu", help="the scenario's driveline as an FMI 2.0 / 3.0 co-simulation FMU (docs/fmu.md)")
     p.add_argument("scenario", help="scenario YAML (config/scenarios/...)")
     p.add_argument("--out", required=True, metavar="FILE.fmu", help="FMU file (must not exist)")
-    p.add_argument("--fmi", type=int, default=2, choices=[2, 3], help="FMI version (2; 3 is refused: not supported)")
+    p.add_argument("--fmi", type=int, default=2, help="FMI version: 2 (pythonfmu) or 3 (pythonfmu3)")
     p.add_argument("--duration", type=float, metavar="S", help="override run.duration_s: the default experiment's stop (s)")
     p.add_argument("--set", action="append", metavar="PATH=VALUE",
                    help="override a scenario or model value by dotted path, baked into the FMU")

@@ -68,9 +68,10 @@ def _bag_outputs(bag: Path) -> list[dict[str, float]]:
     return out
 
 
-def _fmpy_equals_simulate(scenario_path: Path, seconds: float, tmp: Path, start_values: dict | None = None) -> int:
+def _fmpy_equals_simulate(scenario_path: Path, seconds: float, tmp: Path, start_values: dict | None = None,
+                          fmi: int = 2) -> int:
     overrides = {"run.duration_s": seconds}
-    fmu = build_fmu(scenario_path, tmp / "driveline.fmu", overrides)
+    fmu = build_fmu(scenario_path, tmp / "driveline.fmu", overrides, fmi_version=fmi)
     md = read_model_description(str(fmu))
     inputs = [v.name for v in md.modelVariables if v.causality == "input"]
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
@@ -93,15 +94,17 @@ def _fmpy_equals_simulate(scenario_path: Path, seconds: float, tmp: Path, start_
 
 
 @pytest.mark.slow
-def test_fmpy_runs_the_default_scenario_bit_for_bit_as_simulate(tmp_path):
-    assert _fmpy_equals_simulate(DEFAULT, 0.3, tmp_path) == 300
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_fmpy_runs_the_default_scenario_bit_for_bit_as_simulate(tmp_path, fmi):
+    assert _fmpy_equals_simulate(DEFAULT, 0.3, tmp_path, fmi=fmi) == 300
 
 
 @pytest.mark.slow
-def test_fmpy_runs_the_dct_upshift_through_its_first_shift_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_fmpy_runs_the_dct_upshift_through_its_first_shift_bit_for_bit(tmp_path, fmi):
     # 1.2 s: the 2nd-gear preselection (0.13 s) and the K1 -> K2 cross-shift (0.69-0.93 s), the TCU
     # inputs changing every step of the shift
-    assert _fmpy_equals_simulate(UPSHIFT, 1.2, tmp_path) == 1200
+    assert _fmpy_equals_simulate(UPSHIFT, 1.2, tmp_path, fmi=fmi) == 1200
 
 
 def _default_model() -> dict:
@@ -119,11 +122,12 @@ def test_a_parameter_set_in_fmpy_is_the_same_run_as_that_override(tmp_path):
     assert _fmpy_equals_simulate(DEFAULT, 0.1, tmp_path / "run", {path: 1.3 * stated}) == 100
 
 
-def test_the_model_description_passes_fmpys_validation_with_units_and_starts(tmp_path):
-    fmu = build_fmu(DEFAULT, tmp_path / "d.fmu", {"run.duration_s": 0.05})
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_the_model_description_passes_fmpys_validation_with_units_and_starts(tmp_path, fmi):
+    fmu = build_fmu(DEFAULT, tmp_path / "d.fmu", {"run.duration_s": 0.05}, fmi_version=fmi)
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
-    assert md.fmiVersion == "2.0" and md.coSimulation.modelIdentifier == "TransmissionSim"
+    assert md.fmiVersion == f"{fmi}.0" and md.coSimulation.modelIdentifier == "TransmissionSim"
     assert md.coSimulation.canHandleVariableCommunicationStepSize is False
     assert float(md.defaultExperiment.stopTime) == 0.05 and float(md.defaultExperiment.stepSize) == 1e-3
     by_name = {v.name: v for v in md.modelVariables}
@@ -147,8 +151,8 @@ def test_bad_requests_exit_2_and_write_nothing(tmp_path):
         return subprocess.run([sys.executable, "-m", "transmission_sim.cli", "fmu", *args], capture_output=True,
                               text=True, cwd=ROOT)
 
-    r = cli(str(DEFAULT), "--out", str(tmp_path / "a.fmu"), "--fmi", "3")
-    assert r.returncode == 2 and "only FMI 2.0" in r.stderr and not (tmp_path / "a.fmu").exists()
+    r = cli(str(DEFAULT), "--out", str(tmp_path / "a.fmu"), "--fmi", "4")
+    assert r.returncode == 2 and "--fmi" in r.stderr and not (tmp_path / "a.fmu").exists()
     r = cli(str(DEFAULT), "--out", str(tmp_path / "a.fmu"), "--set", "model.bodies.nope.inertia_kg_m2=1")
     assert r.returncode == 2 and "nope" in r.stderr and not (tmp_path / "a.fmu").exists()
     (tmp_path / "b.fmu").write_text("mine")
@@ -157,10 +161,11 @@ def test_bad_requests_exit_2_and_write_nothing(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_communication_step_other_than_the_exchange_step_is_refused(tmp_path):
-    fmu = build_fmu(DEFAULT, tmp_path / "s.fmu", {"run.duration_s": 0.01})
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_communication_step_other_than_the_exchange_step_is_refused(tmp_path, fmi):
+    fmu = build_fmu(DEFAULT, tmp_path / "s.fmu", {"run.duration_s": 0.01}, fmi_version=fmi)
     messages = []
-    with pytest.raises(Exception, match="fmi2DoStep"):
+    with pytest.raises(Exception, match=f"fmi{fmi}DoStep"):
         simulate_fmu(str(fmu), start_time=0.0, stop_time=0.01, step_size=5e-4, output_interval=5e-4,
                      fmi_type="CoSimulation", debug_logging=True,
                      logger=lambda *args: messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1])))
