@@ -28,7 +28,7 @@ import numpy as np
 
 from transmission_sim.fmu.variables import FMI_UNITS, FmuVariable, scenario_variables
 
-__all__ = ["DESCRIPTION", "STEP_TOLERANCE", "DrivelineCore", "keep_module_dict", "unit_definitions"]
+__all__ = ["DESCRIPTION", "STEP_TOLERANCE", "DrivelineCore", "SlaveMixin", "keep_module_dict", "unit_definitions"]
 
 STEP_TOLERANCE = 1e-9
 """Relative tolerance of a communication step against the exchange step."""
@@ -144,6 +144,26 @@ class DrivelineCore:
             acc = self._housing.process(out.mesh_force_n, forces)
             for j, x in enumerate(acc[-1]):
                 val[idx[("housing", j)]] = x
+
+
+class SlaveMixin:
+    """What the FMI 2 and FMI 3 slaves share: the core, the default experiment, initialization."""
+
+    author = "transmission_sim"
+    description = DESCRIPTION
+    core: DrivelineCore
+    resources: str
+
+    def start_core(self, default_experiment: Any) -> DrivelineCore:
+        """Build the core from the FMU's resources; ``default_experiment`` is the library's class."""
+        keep_module_dict(type(self))
+        self.core = DrivelineCore(self.resources)
+        self.default_experiment = default_experiment(start_time=0.0, stop_time=self.core.duration_s,
+                                                     step_size=self.core.step_s)
+        return self.core
+
+    def exit_initialization_mode(self) -> None:
+        self.core.initialize()
 
 
 def _command_source(scenario: Any, model: Any) -> Any:

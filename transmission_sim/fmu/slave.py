@@ -11,33 +11,25 @@ from typing import Any
 
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 
-from transmission_sim.fmu.core import DESCRIPTION, DrivelineCore, keep_module_dict, unit_definitions
+from transmission_sim.fmu.core import SlaveMixin, unit_definitions
 
 __all__ = ["DrivelineSlave"]
 
 _CAUSALITY = {"input": Fmi2Causality.input, "output": Fmi2Causality.output, "parameter": Fmi2Causality.parameter}
 
 
-class DrivelineSlave(Fmi2Slave):
+class DrivelineSlave(SlaveMixin, Fmi2Slave):
     """A scenario's driveline as an FMI 2.0 co-simulation slave."""
-
-    author = "transmission_sim"
-    description = DESCRIPTION
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        keep_module_dict(type(self))
-        self.core = core = DrivelineCore(self.resources)
-        self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=core.duration_s, step_size=core.step_s)
+        core = self.start_core(DefaultExperiment)
         for i, v in enumerate(core.variables):
             variability = Fmi2Variability.fixed if v.causality == "parameter" else Fmi2Variability.discrete
             self.register_variable(Real(v.name, causality=_CAUSALITY[v.causality], variability=variability,
                                         description=v.description, getter=lambda i=i: float(core.values[i]),
                                         setter=None if v.causality == "output" else (lambda x, i=i: core.set(i, x))),
                                    nested=False)
-
-    def exit_initialization_mode(self) -> None:
-        self.core.initialize()
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         self.core.step(step_size)  # a wrong step raises: fmi2Error with the message logged

@@ -10,24 +10,19 @@ from typing import Any
 
 from pythonfmu3 import DefaultExperiment, Fmi3Causality, Fmi3Slave, Fmi3Variability, Float64, Unit
 
-from transmission_sim.fmu.core import DESCRIPTION, DrivelineCore, keep_module_dict, unit_definitions
+from transmission_sim.fmu.core import SlaveMixin, unit_definitions
 
 __all__ = ["DrivelineSlave3"]
 
 _CAUSALITY = {"input": Fmi3Causality.input, "output": Fmi3Causality.output, "parameter": Fmi3Causality.parameter}
 
 
-class DrivelineSlave3(Fmi3Slave):
+class DrivelineSlave3(SlaveMixin, Fmi3Slave):
     """A scenario's driveline as an FMI 3.0 co-simulation slave."""
-
-    author = "transmission_sim"
-    description = DESCRIPTION
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        keep_module_dict(type(self))
-        self.core = core = DrivelineCore(self.resources)
-        self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=core.duration_s, step_size=core.step_s)
+        core = self.start_core(DefaultExperiment)
         self.register_units([Unit(name, factor=factor, **exps) for name, exps, factor in unit_definitions(core.variables, ("s",))])
         self.register_variable(Float64("time", causality=Fmi3Causality.independent,
                                        variability=Fmi3Variability.continuous, description="simulation time (s)",
@@ -40,9 +35,6 @@ class DrivelineSlave3(Fmi3Slave):
                                            getter=lambda i=i: float(core.values[i]),
                                            setter=None if v.causality == "output" else (lambda x, i=i: core.set(i, x))),
                                    nested=False)
-
-    def exit_initialization_mode(self) -> None:
-        self.core.initialize()
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         self.core.step(step_size)  # a wrong step raises: fmi3Error with the message logged
