@@ -128,6 +128,7 @@ def test_the_model_description_passes_fmpys_validation_with_units_and_starts(tmp
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
     assert md.fmiVersion == f"{fmi}.0" and md.coSimulation.modelIdentifier == "TransmissionSim"
+    assert "driveline" in md.description and md.author == "transmission_sim"
     assert md.coSimulation.canHandleVariableCommunicationStepSize is False
     assert float(md.defaultExperiment.stopTime) == 0.05 and float(md.defaultExperiment.stepSize) == 1e-3
     by_name = {v.name: v for v in md.modelVariables}

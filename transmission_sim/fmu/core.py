@@ -157,6 +157,7 @@ class SlaveMixin:
     def start_core(self, default_experiment: Any) -> DrivelineCore:
         """Build the core from the FMU's resources; ``default_experiment`` is the library's class."""
         keep_module_dict(type(self))
+        self.author, self.description = SlaveMixin.author, SlaveMixin.description  # pythonfmu3 reads the instance's
         self.core = DrivelineCore(self.resources)
         self.default_experiment = default_experiment(start_time=0.0, stop_time=self.core.duration_s,
                                                      step_size=self.core.step_s)
