@@ -31,6 +31,9 @@
   <exec_depend>python3-dask-distributed-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-backports-zstd-pip</exec_depend>
+  <exec_depend>python3-mosqito-pip</exec_depend>
+  <exec_depend>python3-pythonfmu-pip</exec_depend>
+  <exec_depend>python3-pythonfmu3-pip</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-websockets</test_depend>
   <export>

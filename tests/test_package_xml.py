@@ -23,6 +23,7 @@ ROSDEP_KEY = {  # import name -> rosdep key
     "mcap": "mcap-ros2-support", "mcap_ros2": "mcap-ros2-support",
     "distributed": "python3-dask-distributed-pip", "dask": "python3-dask-distributed-pip",
     "foxglove": "python3-foxglove-sdk-pip", "backports": "python3-backports-zstd-pip",
+    "mosqito": "python3-mosqito-pip", "pythonfmu": "python3-pythonfmu-pip", "pythonfmu3": "python3-pythonfmu3-pip",
     "rclpy": "rclpy", "rcl_interfaces": "rcl_interfaces", "builtin_interfaces": "builtin_interfaces", "std_msgs": "std_msgs",
     "rosgraph_msgs": "rosgraph_msgs", "diagnostic_msgs": "diagnostic_msgs",
     "transmission_sim_msgs": "transmission_sim_msgs",

@@ -23,3 +23,24 @@ python3-backports-zstd-pip:
   ubuntu:
     pip:
       packages: [backports.zstd]
+python3-mosqito-pip:
+  debian:
+    pip:
+      packages: [mosqito]
+  ubuntu:
+    pip:
+      packages: [mosqito]
+python3-pythonfmu-pip:
+  debian:
+    pip:
+      packages: [pythonfmu]
+  ubuntu:
+    pip:
+      packages: [pythonfmu]
+python3-pythonfmu3-pip:
+  debian:
+    pip:
+      packages: [pythonfmu3]
+  ubuntu:
+    pip:
+      packages: [pythonfmu3]

@@ -247,7 +247,7 @@ def test_cli_order_track(dct_bag: Path, tmp_path: Path, capsys) -> None:
     assert main(["indices", str(dct_bag), "--cycles", "2"]) == 2
     assert "--cycles and --plot go with --order-track" in capsys.readouterr().err
     assert main(["indices", str(dct_bag), "--order-track", "--cycles", "1", "--clunk"]) == 2
-    assert "--order-track does not combine with --shift-events or --clunk" in capsys.readouterr().err
+    assert "--order-track does not combine with --shift-events, --clunk or --sound" in capsys.readouterr().err
 
 
 def test_cli_cycles_must_be_positive(dct_bag: Path, capsys) -> None:

@@ -29,8 +29,11 @@ instead of ``n_out n_in taps`` for the direct sum (``benchmarks/bench_housing.py
 8,192 taps, 20 kHz, ~0.16 ms per 1 ms step).
 
 The result equals the direct sum to round-off (relative ~1e-15; ``tests/model/test_convolution.py``),
-whatever the batch sizes. The two compiled loops use ``fastmath`` (reassociated sums, about 20 %
-faster; the caller checks the inputs finite); the numbers are still the same run after run. Everything is allocated at construction except the rfft/irfft results of
+whatever the batch sizes. The two compiled loops keep IEEE order (no ``fastmath``): with
+reassociated sums the compiler vectorized the bin sums as wide as the CPU allows, so an AVX-512
+machine (AMD EPYC Zen 4) and an AVX2 one wrote different housing accelerations for the same run
+(the ``simulate`` digests of the DCT scenarios, session 12). In order, they are the same on every
+x86-64 machine; fastmath had made the loops about 20 % faster. Everything is allocated at construction except the rfft/irfft results of
 a completed block (numpy's FFT allocates).
 """
 
@@ -42,7 +45,7 @@ from numba import njit
 __all__ = ["PartitionedConvolver", "partition_plan"]
 
 
-@njit(cache=True, fastmath=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _direct_head(x, base, count, head, out):  # pragma: no cover - numba
     """out[o, j] = sum_i sum_k head[o, i, k] x[i, base + j - k], j < count (the first taps, direct)."""
     n_out, n_in, n_taps = head.shape
@@ -56,7 +59,7 @@ def _direct_head(x, base, count, head, out):  # pragma: no cover - numba
                     out[o, j] += c * x[i, base + j - k]
 
 
-@njit(cache=True, fastmath=True, nogil=True)
+@njit(cache=True, nogil=True)
 def _mac(fdl, base, kern, p0, p1, k0, k1, acc):  # pragma: no cover - numba
     """acc[k, o] += sum_{p0 <= p < p1} sum_i fdl[k, base + p, i] kern[k, o, p, i] for k0 <= k < k1.
 

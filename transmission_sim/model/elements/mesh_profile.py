@@ -30,6 +30,8 @@ Units: ``tip_relief_m`` (m), ``tip_relief_length`` (base pitches, ``0 <= L <= ep
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -110,8 +112,12 @@ def _fourier(values: np.ndarray, terms: int, lanczos: bool) -> tuple[float, list
     c = np.fft.rfft(values) / values.size
     out = []
     for r in range(1, terms + 1):
-        sigma = np.sinc(r / (terms + 1)) if lanczos else 1.0  # Lanczos factor sin(x)/x, x = pi r / (N + 1)
-        amp = 2.0 * abs(c[r]) * sigma
+        # scalar libm (math), not numpy's ufuncs: numpy computes sin / atan2 / hypot with AVX-512
+        # code on a CPU that has it, and its last bit then differs from an AVX2 machine's
+        x = math.pi * r / (terms + 1)
+        sigma = math.sin(x) / x if lanczos else 1.0  # Lanczos factor sin(x)/x, x = pi r / (N + 1)
+        re, im = float(c[r].real), float(c[r].imag)
+        amp = 2.0 * math.hypot(re, im) * sigma
         if amp > 0.0:
-            out.append((float(r), float(amp), float(-np.angle(c[r]))))
+            out.append((float(r), amp, -math.atan2(im, re)))
     return float(c[0].real), out
