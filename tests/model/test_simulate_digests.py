@@ -34,3 +34,20 @@ def test_every_shipped_scenario_has_a_reference():
 def test_simulate_bag_is_bitwise_the_reference(name, tmp_path):
     got = digests.scenario_digest(name, tmp_path)
     assert got == REF["digests"][name]
+
+
+@pytest.mark.skipif(__import__("platform").machine() != "x86_64", reason="the x86-64 vector widths")
+def test_the_digests_do_not_depend_on_the_cpus_vector_width(tmp_path):
+    """The same bags with numba compiling for plain x86-64 (SSE2) and numpy's AVX2 / AVX-512 code off:
+    what a machine without those extensions writes. An AVX-512 EPYC once wrote other housing
+    accelerations than an AVX2 one (fastmath reductions, numpy's SIMD trigonometry; session 12)."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, NUMBA_CPU_NAME="x86-64", NUMBA_CPU_FEATURES="+64bit,+cx8,+fxsr,+mmx,+sse,+sse2",
+               NPY_DISABLE_CPU_FEATURES="X86_V3 X86_V4 AVX512_ICL AVX512_SPR", NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    res = subprocess.run([sys.executable, str(ROOT / "tools" / "simulate_digests.py"), "--check",
+                          str(Path(__file__).parent / "data" / "simulate_digests.json"),
+                          "dct_upshift_1_to_4", "spur_pair_dte"], capture_output=True, text=True, env=env, cwd=ROOT)
+    assert res.returncode == 0, res.stdout + res.stderr
