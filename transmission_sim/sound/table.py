@@ -6,7 +6,8 @@ The pressure at one microphone (:func:`~transmission_sim.sound.transfer.pressure
 - **per event window**: the windows of the clunk table (seed 000 shift events,
   :func:`transmission_sim.analysis.clunk.windows_from_events`, 10 ms before to 50 ms after an
   event), so that loudness sits beside the peak-to-peak and RMS acceleration of the same window;
-- **for the run**: from the run's ``indices.skip_s`` to the end.
+- **for the run**: from the run's ``indices.skip_s`` to the end (the second half of a run shorter
+  than twice its skip).
 """
 
 from __future__ import annotations
@@ -57,7 +58,7 @@ class SoundTable:
         channels: The housing channels used.
         frf_set: The housing FRF set that produced the accelerations.
         run: The run's metrics after ``skip_s``.
-        skip_s: Transient left out of ``run`` (s).
+        skip_s: Transient left out of ``run`` (s), as used.
         rows: One per event window, time order.
     """
 
@@ -97,8 +98,8 @@ def sound_from_bag(bag: Path | str, transfer_file: Path | str, microphone: str |
     skip = _bag_skip_s(Path(bag)) if skip_s is None else skip_s
     end_s = p.t0_s + p.pressure_pa.size / p.rate_hz
     loudness = loudness_series(p.pressure_pa, p.rate_hz, p.t0_s)  # N(t) once, for the run and every window
-    run = window_metrics(p.pressure_pa, p.rate_hz, p.t0_s + min(skip, 0.5 * (end_s - p.t0_s)), end_s, t0_s=p.t0_s,
-                         loudness=loudness)
+    skip = min(skip, 0.5 * (end_s - p.t0_s))  # a run shorter than twice its skip keeps its second half
+    run = window_metrics(p.pressure_pa, p.rate_hz, p.t0_s + skip, end_s, t0_s=p.t0_s, loudness=loudness)
     rows = tuple(SoundRow(j + 1, w.kind, w.element, w.event_s, _clipped(p, w, loudness))
                  for j, w in enumerate(event_windows(bag, model) if windows is None else windows))
     return SoundTable(str(bag), transfer.name, str(transfer_file), p.microphone, p.channels, series.frf_set,
