@@ -12,7 +12,6 @@ The pressure at one microphone (:func:`~transmission_sim.sound.transfer.pressure
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -163,7 +162,3 @@ def sound_to_json(table: SoundTable) -> dict[str, Any]:
     doc = asdict(table)
     doc["synthetic"] = table.synthetic
     return _clean(doc)
-
-
-def dumps(table: SoundTable) -> str:
-    return json.dumps(sound_to_json(table), indent=2)
