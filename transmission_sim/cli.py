@@ -277,6 +277,8 @@ def cmd_listen(args: argparse.Namespace) -> int:
         raise ValueError("give --channel CH (a housing channel) or --sound FRF [--mic NAME] (a microphone)")
     if args.sound is not None and args.channel is not None:
         raise ValueError("--channel is a housing channel; with --sound, name the microphone with --mic")
+    if args.mic is not None and args.sound is None:
+        raise ValueError("--mic goes with --sound FRF")
     res = listen(Path(args.bag), args.channel if args.sound is None else args.mic, Path(args.out), rate_hz=args.rate,
                  full_scale=args.full_scale, window_s=window, sound_transfer=args.sound, event=args.event)
     c = res.calibration
