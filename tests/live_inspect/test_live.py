@@ -36,8 +36,11 @@ def _cli(*args, timeout=60):
 def live_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("live") / "run"
     log = open(out.with_name("run.out"), "wb")
+    # lockstep runs as fast as the machine goes: 60 s of sim took 38 s on a Zen 4 EPYC, less than
+    # these tests take (85 s), and the later ones found no topics. 600 s outlasts them on any of
+    # these machines; the teardown interrupts it (the bag keeps what was recorded).
     proc = subprocess.Popen([sys.executable, "-m", "transmission_sim.cli", "run", str(SCENARIO),
-                             "--out", str(out), "--duration", "60"],
+                             "--out", str(out), "--duration", "600"],
                             stdout=log, stderr=subprocess.STDOUT, cwd=ROOT, env=dict(os.environ))
     integrator_log = out.with_name(out.name + ".logs") / "driveline_integrator.log"
     deadline = time.monotonic() + 60

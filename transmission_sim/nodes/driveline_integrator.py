@@ -293,16 +293,14 @@ def loop(node: DrivelineIntegrator, executor: Any, stop: StopFlag) -> None:
         raise LockstepTimeout("start-up: " + "; ".join(node.missing_peers())
                               + f" after {node.startup_timeout_s:g} s")
     log.info(f"{node.mode} start: {node.n_steps} steps of {node.step_ns} ns")
-    summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
+    try:
+        summary = lockstep_loop(node, executor, stop) if node.mode == "lockstep" else realtime_loop(node, executor, stop)
+    except Exception:  # a failed step: the states before it still reach the recorder, in bounded time (a
+        _wait_acknowledged(node, FAILURE_ACK_WAIT_S)  # dead reader never acknowledges; a live one within ms)
+        raise
     if node.follow_housing and summary["steps"] == node.n_steps:
         spin_until(executor, stop, lambda: node.housing_done >= node.n_steps - 1, node.timeout_s)
-    # published asynchronously (RMW_FASTRTPS_PUBLICATION_MODE, launcher.child_env): a node that
-    # exits right after its last publish can take that sample with it (a closed-loop run's recorder
-    # missed the last /driveline/state under load), so wait until every reader has acknowledged it
-    unacked = [p.topic_name for p in (node.clock_pub, node.state_pub, node.bearing_pub)
-               if p is not None and not p.wait_for_all_acked(Duration(seconds=node.timeout_s))]
-    if unacked:
-        log.warning(f"not acknowledged by every reader within {node.timeout_s:g} s: {', '.join(unacked)}")
+    _wait_acknowledged(node, node.timeout_s)
     summary.update(steps_planned=node.n_steps, mode=node.mode, input_wait_s=node.input_wait_s,
                    interrupted=bool(stop.is_set), rejected_commands=node.rejected_commands)
     if node.summary_path:
@@ -329,6 +327,25 @@ def _integrate(node: DrivelineIntegrator, k: int, ex_held: Held, cmd_held: Held)
     node.state_pub.publish(node.encode_state(
         out.step, end_ns, out.time_s, out.angle_rad, out.speed_rad_s, out.coupling_torque_nm, out.coupling_loss_power_w,
         out.mesh_displacement_m, out.mesh_velocity_m_s, out.mesh_acceleration_m_s2, out.mesh_force_n))
+
+
+FAILURE_ACK_WAIT_S = 0.5
+"""Longest wait for the acknowledgements before a failure ends the integrator (s)."""
+
+
+def _wait_acknowledged(node: DrivelineIntegrator, wait_s: float) -> None:
+    """Wait up to ``wait_s`` until every reader has acknowledged what was published.
+
+    Published asynchronously (RMW_FASTRTPS_PUBLICATION_MODE, launcher.child_env): a node that exits
+    right after its last publish can take that sample with it. A closed-loop run's recorder missed
+    the last /driveline/state under load, and a run whose integration failed at step k kept only
+    k - 1 states (CI, session 12). So this is done at the end of a run and before a failure ends
+    the node."""
+    unacked = [p.topic_name for p in (node.clock_pub, node.state_pub, node.bearing_pub)
+               if p is not None and not p.wait_for_all_acked(Duration(seconds=wait_s))]
+    if unacked:
+        node.get_logger().warning(f"not acknowledged by every reader within {wait_s:g} s: "
+                                  f"{', '.join(unacked)}")
 
 
 def _publish_clock(node: DrivelineIntegrator, steps_done: int, wait_s: float = 0.0) -> None:
