@@ -107,11 +107,11 @@ def test_table_text_and_json(run_bag: Path) -> None:
     text = table.to_text()
     lines = text.splitlines()
     header = next(line for line in lines if line.startswith("mesh"))
-    for unit in ("[N]", "[mm]", "[m/s^2]", "[rad/s^2]", "[W]"):
+    for unit in ("[N]", "[um]", "[m/s^2]", "[rad/s^2]", "[W]"):
         assert unit in header
     assert any(line.startswith("overdrive") and "double-sided" in line for line in lines)
     row = next(line for line in lines if line.startswith("headset"))
-    assert "0.0500" in row  # x_b in mm
+    assert f"{X_B * 1e6:.2f}" in row.split()  # x_b in um
     data = json.loads(table.to_json())
     assert [m["name"] for m in data["meshes"]] == ["headset", "overdrive"]
     assert data["meshes"][1]["impact_condition"] == "double-sided"

@@ -272,12 +272,12 @@ class IndexTable:
 
     _COLUMNS = (
         ("mesh", "", lambda m: m.name),
-        ("x_b [mm]", "{:.4f}", lambda m: m.half_backlash_m * 1e3),
+        ("x_b [um]", "{:.2f}", lambda m: m.half_backlash_m * 1e6),
         ("F mean [N]", "{:.1f}", lambda m: m.force_mean_n),
         ("F max [N]", "{:.1f}", lambda m: m.force_max_n),
         ("F min [N]", "{:.1f}", lambda m: m.force_min_n),
-        ("delta min [mm]", "{:.4f}", lambda m: m.displacement_min_m * 1e3),
-        ("delta max [mm]", "{:.4f}", lambda m: m.displacement_max_m * 1e3),
+        ("delta min [um]", "{:.2f}", lambda m: m.displacement_min_m * 1e6),
+        ("delta max [um]", "{:.2f}", lambda m: m.displacement_max_m * 1e6),
         ("impact", "", lambda m: m.impact_condition),
         ("impacts [-]", "{:d}", lambda m: m.impact_count),
         ("acc p-p [m/s^2]", "{:.4g}", lambda m: m.rel_acceleration_ptp_m_s2),
