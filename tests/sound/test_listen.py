@@ -143,4 +143,5 @@ def test_indices_sound_gives_loudness_per_event_window_beside_the_clunk_rows(dct
     # of two windows 10 dB or more apart in level, the louder has the higher stationary loudness
     rows = [r["metrics"] for r in sound["rows"]] + [sound["run"]]
     pairs = [(a, b) for a in rows for b in rows if a["spl_db"] >= b["spl_db"] + 10.0]
+    assert pairs  # the 0.4 s holds windows 10 dB apart, so the check below judges something
     assert all(a["loudness_sone"] > b["loudness_sone"] for a, b in pairs)

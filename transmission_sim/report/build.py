@@ -137,14 +137,14 @@ def _sound_page(run: RunData, tmp: Path, transfer_file: Path | str, microphone: 
     from transmission_sim.analysis.clunk import housing_series_from_bag, windows_from_events
     from transmission_sim.sound.metrics import METRICS_RATE_HZ
     from transmission_sim.sound.render import EVENT_CONTEXT_S, write_calibrated
-    from transmission_sim.sound.table import sound_from_bag
+    from transmission_sim.sound.table import sound_table
     from transmission_sim.sound.transfer import load_sound_transfer, pressure_at
 
-    try:
-        windows = windows_from_events(run.shift_events) if run.shift_events else []
-        table = sound_from_bag(run.bag_path, transfer_file, microphone, skip_s=run.indices.skip_s, windows=windows)
+    try:  # the pressure once: the table's metrics and every WAV come from it
         series = housing_series_from_bag(run.bag_path)
         p = pressure_at(series, load_sound_transfer(transfer_file), microphone, METRICS_RATE_HZ)
+        windows = windows_from_events(run.shift_events) if run.shift_events else []
+        table = sound_table(run.bag_path, p, str(transfer_file), series.frf_set, run.indices.skip_s, windows)
     except AnalysisError as err:
         raise ReportError(str(err)) from err
     source = f"{table.transfer} ({transfer_file})"

@@ -24,7 +24,7 @@ from transmission_sim.bag import BagError, BagReader
 from transmission_sim.sound.metrics import METRICS_RATE_HZ, SoundMetrics, loudness_series, window_metrics
 from transmission_sim.sound.transfer import Pressure, load_sound_transfer, pressure_at
 
-__all__ = ["SoundRow", "SoundTable", "event_windows", "format_sound", "sound_from_bag", "sound_to_json"]
+__all__ = ["SoundRow", "SoundTable", "event_windows", "format_sound", "sound_from_bag", "sound_table", "sound_to_json"]
 
 
 @dataclass(frozen=True)
@@ -94,15 +94,21 @@ def sound_from_bag(bag: Path | str, transfer_file: Path | str, microphone: str |
     series = housing_series_from_bag(bag)
     transfer = load_sound_transfer(transfer_file)
     p = pressure_at(series, transfer, microphone, METRICS_RATE_HZ)
-    skip = _bag_skip_s(Path(bag)) if skip_s is None else skip_s
+    return sound_table(bag, p, str(transfer_file), series.frf_set,
+                       _bag_skip_s(Path(bag)) if skip_s is None else skip_s,
+                       event_windows(bag, model) if windows is None else windows)
+
+
+def sound_table(bag: Path | str, p: Pressure, transfer_file: str, frf_set: str, skip_s: float,
+                windows: list[EventWindow]) -> SoundTable:
+    """:class:`SoundTable` of a pressure already computed (``report --sound`` writes its WAVs
+    from the same ``p``)."""
     end_s = p.t0_s + p.pressure_pa.size / p.rate_hz
     loudness = loudness_series(p.pressure_pa, p.rate_hz, p.t0_s)  # N(t) once, for the run and every window
-    skip = min(skip, 0.5 * (end_s - p.t0_s))  # a run shorter than twice its skip keeps its second half
+    skip = min(skip_s, 0.5 * (end_s - p.t0_s))  # a run shorter than twice its skip keeps its second half
     run = window_metrics(p.pressure_pa, p.rate_hz, p.t0_s + skip, end_s, t0_s=p.t0_s, loudness=loudness)
-    rows = tuple(SoundRow(j + 1, w.kind, w.element, w.event_s, _clipped(p, w, loudness))
-                 for j, w in enumerate(event_windows(bag, model) if windows is None else windows))
-    return SoundTable(str(bag), transfer.name, str(transfer_file), p.microphone, p.channels, series.frf_set,
-                      run, skip, rows)
+    rows = tuple(SoundRow(j + 1, w.kind, w.element, w.event_s, _clipped(p, w, loudness)) for j, w in enumerate(windows))
+    return SoundTable(str(bag), p.transfer, transfer_file, p.microphone, p.channels, frf_set, run, skip, rows)
 
 
 def _bag_skip_s(bag: Path) -> float:
